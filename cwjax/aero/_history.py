@@ -122,10 +122,40 @@ class AeroLoads(eqx.Module):
         )
 
     def evaluate_all(self, t) -> Float[Array, " 5"]:
-        """`[side_force, lift, roll_moment, yaw_moment, pitch_moment]` at time `t` [s]."""
-        values = self._stacked()
-        slopes = _hermite_slopes(values, self.dt)
-        return hermite_evaluate(t, self.times[0], self.dt, values, slopes)
+        """`[side_force, lift, roll_moment, yaw_moment, pitch_moment]` at time `t` [s].
+
+        The same interpolant as `hermite_evaluate` with the `_hermite_slopes` of the whole
+        history, but only the four nodes `i − 1 … i + 2` around `t` are read (the two
+        Catmull-Rom slopes it needs are formed from them), so the cost does not grow with
+        the length of the history (this is evaluated at every vector-field call).
+        """
+        n = self.times.shape[0]
+        dt = self.dt
+        s = jnp.clip((jnp.asarray(t) - self.times[0]) / dt, 0.0, n - 1.0)
+        i = jnp.clip(jnp.floor(s), 0, n - 2).astype(jnp.int32)
+        idx = jnp.clip(i + jnp.arange(-1, 3, dtype=jnp.int32), 0, n - 1)
+        nodes = jnp.stack(
+            [
+                a[idx]
+                for a in (
+                    self.side_force,
+                    self.lift,
+                    self.roll_moment,
+                    self.yaw_moment,
+                    self.pitch_moment,
+                )
+            ],
+            axis=-1,
+        )  # (4, 5): nodes i-1, i, i+1, i+2 (clamped; the end slopes are zero)
+        v_m, v0, v1, v_p = nodes[0], nodes[1], nodes[2], nodes[3]
+        slope0 = jnp.where(i > 0, (v1 - v_m) / (2.0 * dt), 0.0)
+        slope1 = jnp.where(i + 1 < n - 1, (v_p - v0) / (2.0 * dt), 0.0)
+        x = s - i
+        h00 = (1.0 + 2.0 * x) * (1.0 - x) ** 2
+        h10 = x * (1.0 - x) ** 2
+        h01 = x * x * (3.0 - 2.0 * x)
+        h11 = x * x * (x - 1.0)
+        return h00 * v0 + h10 * dt * slope0 + h01 * v1 + h11 * dt * slope1
 
     def evaluate(self, t):
         """`(side_force [N], lift [N], roll_moment [N m], yaw_moment [N m])` at time `t` [s].

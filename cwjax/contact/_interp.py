@@ -15,7 +15,7 @@ def hermite(x, knots, values, slopes, uniform=False):
 
     **Arguments**: `x` any shape; `knots` (n,) strictly increasing; `values`, `slopes` (n, ...)
     value and derivative d/dx at each knot; `uniform` (static): the knots are equally spaced,
-    so the interval is found by arithmetic instead of a binary search (much faster on CPU).
+    so the interval is found by arithmetic instead of by counting knots (faster still).
     **Returns** the interpolated values, shape `x.shape + values.shape[1:]`.
     """
     x = jnp.asarray(x, dtype=float)
@@ -25,7 +25,11 @@ def hermite(x, knots, values, slopes, uniform=False):
         u = (xc - knots[0]) * ((n - 1) / (knots[-1] - knots[0]))
         i = jnp.clip(jnp.floor(u).astype(jnp.int32), 0, n - 2)
     else:
-        i = jnp.clip(jnp.searchsorted(knots, xc, side="right") - 1, 0, n - 2)
+        # Interval index by counting the interior knots at or below `xc`: identical to
+        # `searchsorted(knots, xc, side="right") − 1` clipped to [0, n − 2], but one fused
+        # comparison instead of a binary-search while loop (small tables, XLA:CPU).
+        inner = knots[1:-1].reshape((1,) * xc.ndim + (n - 2,))
+        i = jnp.sum(inner <= xc[..., None], axis=-1, dtype=jnp.int32)
     x0 = knots[i]
     h = knots[i + 1] - x0
     t = (xc - x0) / h

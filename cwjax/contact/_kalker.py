@@ -18,8 +18,6 @@ from __future__ import annotations
 import jax.numpy as jnp
 import numpy as np
 
-from ._interp import hermite
-
 __all__ = ["KALKER_RATIOS", "KALKER_TABLE", "kalker_coefficients"]
 
 # Rows: a/b = 0.1 … 1.0, then b/a = 0.9 … 0.1. Columns: C11(ν=0, .25, .5), C22(…), C23(…),
@@ -64,6 +62,14 @@ def _slopes(x, v):
 
 _INV_SLOPES = _slopes(_X, _INV)
 
+# Per-interval Hermite data (18, 50): `[x_i, h_i, v_i (12), s_i (12), v_{i+1} (12),
+# s_{i+1} (12)]`, so one query needs a single row gather (the same arithmetic as
+# `_interp.hermite`, whose four gathers and interval search it replaces).
+_SEGMENTS = np.concatenate(
+    [_X[:-1, None], np.diff(_X)[:, None], _INV[:-1], _INV_SLOPES[:-1], _INV[1:], _INV_SLOPES[1:]],
+    axis=1,
+)
+
 
 def kalker_coefficients(a_over_b, poisson_ratio=0.3):
     """Kalker coefficients `(C11, C22, C23, C33)` [-] at semi-axis ratio `a/b` and Poisson `ν`.
@@ -73,7 +79,22 @@ def kalker_coefficients(a_over_b, poisson_ratio=0.3):
     differentiable in both. **Returns** a tuple of four arrays of the shape of `a_over_b`.
     """
     x = jnp.clip(jnp.log(jnp.asarray(a_over_b, dtype=float)), _X[0], _X[-1])
-    inv = hermite(x, jnp.asarray(_X), jnp.asarray(_INV), jnp.asarray(_INV_SLOPES))
+    # C¹ cubic Hermite in log(a/b) (as `_interp.hermite`; no extrapolation after the clip).
+    # Interval by counting interior knots ≤ x (= searchsorted, without a while loop).
+    inner = jnp.asarray(_X[1:-1]).reshape((1,) * x.ndim + (-1,))
+    i = jnp.sum(inner <= x[..., None], axis=-1, dtype=jnp.int32)
+    seg = jnp.asarray(_SEGMENTS)[i]  # (..., 50)
+    h = seg[..., 1:2]
+    t = (x[..., None] - seg[..., 0:1]) / h
+    t2 = t * t
+    t3 = t2 * t
+    h00 = 2.0 * t3 - 3.0 * t2 + 1.0
+    h10 = (t3 - 2.0 * t2 + t) * h
+    h01 = -2.0 * t3 + 3.0 * t2
+    h11 = (t3 - t2) * h
+    inv = (
+        h00 * seg[..., 2:14] + h10 * seg[..., 14:26] + h01 * seg[..., 26:38] + h11 * seg[..., 38:50]
+    )
     inv = inv.reshape(x.shape + (4, 3))
     nu = jnp.broadcast_to(jnp.asarray(poisson_ratio, dtype=float), x.shape)
     nu = nu.reshape(x.shape + (1,))

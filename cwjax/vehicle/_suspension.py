@@ -13,8 +13,10 @@ equilibrium on level track. Moments use the displaced moment arms, which keeps t
 “P-δ” roll moments of the preloads (gravity destabilisation of a body supported below its
 CoG); the reaction on B acts at A's displaced point (collinear pair, no spurious couple
 when the element shears), so a lateral shift of the car body moves its weight across the
-bogie. `Δ̇` is the exact time derivative (forward-mode `jax.jvp` through the kinematics,
-including the motion of the frames along curved/canted track).
+bogie. `Δ̇` is the exact time derivative (the product rule through the kinematics,
+written out per component — what `jax.jvp` of the deflections gives, including the motion
+of the frames along curved/canted track; the jvp form is kept as a second implementation
+in tests/reference/suspension_jvp.py).
 
 Rotational elements: body–bogie yaw stiffness and the anti-roll bar act on the relative yaw
 and roll `ψ_c − δψ − ψ_b`, `φ_c + Δφ − φ_b`.
@@ -38,10 +40,7 @@ from ._kinematics import (
     KAPPA,
     body_heights,
     frame_change,
-    from_frame,
-    point_position,
     station_offsets,
-    to_frame,
 )
 
 __all__ = ["Elements", "elements", "bump_stop_force", "suspension_wrench", "preloads"]
@@ -131,25 +130,55 @@ def bump_stop_force(x, bump_stop):
     return jnp.sum(jk * hinge, axis=-1)
 
 
-def _relative(vehicle, el, q7, geo):
-    """Relative displacements of the translational and rotational elements."""
-    ia, ib = _IA, _IB
-    h = body_heights(vehicle)
-    pos_a, _ = point_position(q7[ia], h[ia], el.p_a)
-    pos_b, _ = point_position(q7[ib], h[ib], el.p_b)
-    y_cl, dpsi, dphi = frame_change(
-        el.d, geo[ia, KAPPA], geo[ib, KAPPA], geo[ia, CANT], geo[ib, CANT]
-    )
-    delta = to_frame(pos_a, el.d, y_cl, dpsi, dphi) - pos_b
-    # rotational elements: car (0) vs bogies 1, 2
-    x = station_offsets(vehicle)
-    dr = x[_ROT_B]
-    _, dpsi_r, dphi_r = frame_change(
-        dr, geo[0, KAPPA], geo[_ROT_B, KAPPA], geo[0, CANT], geo[_ROT_B, CANT]
-    )
-    yaw = q7[0, 4] - dpsi_r - q7[_ROT_B, 4]
-    roll = q7[0, 2] + dphi_r - q7[_ROT_B, 2]
-    return delta, jnp.stack([roll, yaw], axis=-1)
+def _point(q, qd, height, p):
+    """`point_position` of one element end and its time derivative, by components.
+
+    **Arguments**: `q`, `qd` (E, 5) body coordinates and rates; `height` (E,) [m]; `p`
+    (E, 3) [m] body-fixed offsets. **Returns** `(pos, pos_dot, r)`, each a tuple of three
+    (E,) arrays `(x, y, z)` [m, m/s, m].
+    """
+    y, z, phi, theta, psi = (q[:, k] for k in range(5))
+    yd, zd, phid, thetad, psid = (qd[:, k] for k in range(5))
+    px, py, pz = p[:, 0], p[:, 1], p[:, 2]
+    rx = px + theta * pz - psi * py
+    ry = py + psi * px - phi * pz
+    rz = pz + phi * py - theta * px
+    rxd = thetad * pz - psid * py
+    ryd = psid * px - phid * pz
+    rzd = phid * py - thetad * px
+    pos = (rx, y + ry, height + z + rz)
+    pos_dot = (rxd, yd + ryd, zd + rzd)
+    return pos, pos_dot, (rx, ry, rz)
+
+
+def _take_rows(x, index):
+    """`x[index]` for a static index array, as broadcast slices of its runs of equal
+    indices (fusible elementwise ops instead of an XLA gather)."""
+    parts, start = [], 0
+    index = np.asarray(index)
+    while start < index.size:
+        stop = start
+        while stop < index.size and index[stop] == index[start]:
+            stop += 1
+        row = x[int(index[start])]
+        parts.append(jnp.broadcast_to(row, (stop - start,) + row.shape))
+        start = stop
+    return jnp.concatenate(parts)
+
+
+def _sum_rows(rows, index, n):
+    """Per-body sums `out[b] = Σ_{e: index[e] = b} rows[e]` of (E,) arrays → (n,) (static)."""
+    out = []
+    for b in range(n):
+        members = [int(e) for e in np.flatnonzero(index == b)]
+        if not members:
+            out.append(jnp.zeros_like(rows[0]))
+            continue
+        acc = rows[members[0]]
+        for e in members[1:]:
+            acc = acc + rows[e]
+        out.append(acc)
+    return jnp.stack(out)
 
 
 def suspension_wrench(vehicle, q7, v7, geo, geo_rate):
@@ -159,39 +188,98 @@ def suspension_wrench(vehicle, q7, v7, geo, geo_rate):
     track geometry at the body stations and its time derivative (`V · d/ds`).
     **Returns** `(W, delta)`: `W` (7, 5) `[F_y, F_z, M_x, M_y, M_z]` [N, N m] and the
     element deflections `delta` (14, 3) [m].
+
+    The deflections and their exact time derivatives `Δ̇` (the product rule through
+    `point_position`, `frame_change` and `to_frame`, what `jax.jvp` of the deflections
+    gives; tests/reference/suspension_jvp.py is that jvp form) are written out per
+    component on (14,) arrays, and the element wrenches are summed per body with static
+    index lists, so that XLA fuses the whole element loop into a few kernels (this runs at
+    every vector-field call).
     """
     el = elements(vehicle)
-    (delta, rot), (delta_dot, rot_dot) = jax.jvp(
-        lambda q, g: _relative(vehicle, el, q, g), (q7, geo), (v7, geo_rate)
-    )
-    force = -el.k * delta - el.c * delta_dot + el.f0
-    bump = bump_stop_force(delta[:, 1], vehicle.secondary.bump_stop) * jnp.asarray(_BUMP)
-    force = force - jnp.stack([jnp.zeros_like(bump), bump, jnp.zeros_like(bump)], axis=-1)
-
     h = body_heights(vehicle)
-    y_cl, dpsi, dphi = frame_change(
-        el.d, geo[_IA, KAPPA], geo[_IB, KAPPA], geo[_IA, CANT], geo[_IB, CANT]
+    ia, ib = _IA, _IB
+    # One row selection for both element ends of everything they need (fewer kernels).
+    body = jnp.concatenate([q7, v7, geo[:, (KAPPA, CANT)], geo_rate[:, (KAPPA, CANT)]], axis=1)
+    ends = _take_rows(body, np.concatenate([ia, ib]))  # (28, 14)
+    n_el = ia.size
+    end_a, end_b = ends[:n_el], ends[n_el:]
+    (pax, pay, paz), (pax_d, pay_d, paz_d), (rax, ray, raz) = _point(
+        end_a[:, 0:5], end_a[:, 5:10], h[ia], el.p_a
     )
-    del y_cl
-    f_a = from_frame(force, dpsi, dphi)
-    _, r_a = point_position(q7[_IA], h[_IA], el.p_a)
-    _, r_b = point_position(q7[_IB], h[_IB], el.p_b)
-    m_a = jnp.cross(r_a, f_a)
+    (pbx, pby, pbz), (pbx_d, pby_d, pbz_d), (rbx, rby, rbz) = _point(
+        end_b[:, 0:5], end_b[:, 5:10], h[ib], el.p_b
+    )
+    d = el.d
+    ka, ca, ka_d, ca_d = (end_a[:, k] for k in range(10, 14))
+    kb, cb, kb_d, cb_d = (end_b[:, k] for k in range(10, 14))
+    # frame_change and its rate (linear in the geometry)
+    y_cl, dpsi, dphi = frame_change(d, ka, kb, ca, cb)
+    y_cl_d = d * d * (2.0 * ka_d + kb_d) / 6.0
+    dpsi_d = 0.5 * d * (ka_d + kb_d)
+    dphi_d = ca_d - cb_d
+    # to_frame(pos_a) − pos_b and its rate (product rule)
+    xr, yr, z = pax - d, pay - y_cl, paz
+    xr_d, yr_d, z_d = pax_d, pay_d - y_cl_d, paz_d
+    x1 = xr + dpsi * yr
+    y1 = yr - dpsi * xr
+    x1_d = xr_d + (dpsi_d * yr + dpsi * yr_d)
+    y1_d = yr_d - (dpsi_d * xr + dpsi * xr_d)
+    dx = x1 - pbx
+    dy = (y1 - dphi * z) - pby
+    dz = (z + dphi * y1) - pbz
+    dx_d = x1_d - pbx_d
+    dy_d = (y1_d - (dphi_d * z + dphi * z_d)) - pby_d
+    dz_d = (z_d + (dphi_d * y1 + dphi * y1_d)) - pbz_d
+
+    k, c, f0 = el.k, el.c, el.f0
+    fx = -k[:, 0] * dx - c[:, 0] * dx_d + f0[:, 0]
+    fy = -k[:, 1] * dy - c[:, 1] * dy_d + f0[:, 1]
+    fz = -k[:, 2] * dz - c[:, 2] * dz_d + f0[:, 2]
+    # bump stops: the last two elements only (the others carry none)
+    n_spring = int(np.sum(_BUMP == 0.0))
+    bump = bump_stop_force(dy[n_spring:], vehicle.secondary.bump_stop)
+    fy = jnp.concatenate([fy[:n_spring], fy[n_spring:] - bump])
+
+    # force on A in frame A (from_frame), moments about the displaced CoGs
+    vy = fy + dphi * fz
+    fa_z = fz - dphi * fy
+    fa_x = fx - dpsi * vy
+    fa_y = vy + dpsi * fx
+    ma_x = ray * fa_z - raz * fa_y
+    ma_y = raz * fa_x - rax * fa_z
+    ma_z = rax * fa_y - ray * fa_x
     # The reaction acts on B at A's (displaced) point, collinear with the force on A, so a
     # sheared element exerts no spurious couple: the preload's P-δ moment of a lateral
     # shear deflection is passed on to the lower body.
-    m_b = jnp.cross(r_b + delta, -force)
-    w_a = jnp.stack([f_a[:, 1], f_a[:, 2], m_a[:, 0], m_a[:, 1], m_a[:, 2]], axis=-1)
-    w_b = jnp.stack([-force[:, 1], -force[:, 2], m_b[:, 0], m_b[:, 1], m_b[:, 2]], axis=-1)
-    w = jnp.asarray(_ONEHOT_A).T @ w_a + jnp.asarray(_ONEHOT_B).T @ w_b
+    sx, sy, sz = rbx + dx, rby + dy, rbz + dz
+    nx, ny, nz = -fx, -fy, -fz
+    mb_x = sy * nz - sz * ny
+    mb_y = sz * nx - sx * nz
+    mb_z = sx * ny - sy * nx
+    w_a = jnp.stack([fa_y, fa_z, ma_x, ma_y, ma_z], axis=-1)  # (14, 5)
+    w_b = jnp.stack([ny, nz, mb_x, mb_y, mb_z], axis=-1)
+    w = _sum_rows(w_a, _IA, 7) + _sum_rows(w_b, _IB, 7)
 
+    # rotational elements: car (0) vs bogies 1, 2 (relative roll and yaw, no rates)
+    x = station_offsets(vehicle)
+    dr = x[_ROT_B]
+    _, dpsi_r, dphi_r = frame_change(
+        dr, geo[0, KAPPA], geo[_ROT_B, KAPPA], geo[0, CANT], geo[_ROT_B, CANT]
+    )
+    yaw = q7[0, 4] - dpsi_r - q7[_ROT_B, 4]
+    roll = q7[0, 2] + dphi_r - q7[_ROT_B, 2]
     sec = vehicle.secondary
-    moment = (
-        -jnp.stack([sec.anti_roll_stiffness, sec.yaw_stiffness])[None, :] * rot
-    )  # (2, 2) on car
-    zeros2 = jnp.zeros((2,))
-    w_rot = jnp.stack([zeros2, zeros2, moment[:, 0], zeros2, moment[:, 1]], axis=-1)  # (2, 5)
-    w = w + jnp.sum(w_rot, axis=0)[None, :] * jnp.asarray(np.eye(7)[0])[:, None]
-    w = w - jnp.asarray(_ONEHOT_ROT).T @ w_rot
-    del rot_dot
+    m_roll = -sec.anti_roll_stiffness * roll  # (2,) on the car, from bogie 1, 2
+    m_yaw = -sec.yaw_stiffness * yaw
+    zero = jnp.zeros_like(m_roll[0])
+    w_rot = jnp.stack(
+        [
+            jnp.stack([zero, zero, m_roll[0] + m_roll[1], zero, m_yaw[0] + m_yaw[1]]),
+            jnp.stack([zero, zero, -m_roll[0], zero, -m_yaw[0]]),
+            jnp.stack([zero, zero, -m_roll[1], zero, -m_yaw[1]]),
+        ]
+    )
+    w = jnp.concatenate([w[:3] + w_rot, w[3:]])
+    delta = jnp.stack([dx, dy, dz], axis=-1)
     return w, delta
