@@ -1,8 +1,15 @@
-"""Benchmark of the paper study: one jit + vmap over the 24 constant-wind runs versus a Python
-loop of the same 24 runs, each a single jitted `cwjax.simulate` (the baseline).
+"""Benchmark of the paper study: the whole `cwjax paper` on defaults (wall time, as a user
+runs it), then one jit + vmap over the 24 constant-wind runs versus a Python loop of the
+same 24 runs, each a single jitted `cwjax.simulate` (the baseline).
 
     .venv/bin/python benchmarks/paper_study.py            # the full 24 runs (2 km track)
     .venv/bin/python benchmarks/paper_study.py --quick    # the quick matrix (tests' size)
+    .venv/bin/python benchmarks/paper_study.py --study-only --workers 1   # one process
+
+The `cwjax paper` run is a subprocess (`--no-figures` is *not* given: figures and report
+are part of the study), with `--workers` passed on when given (default: the machine's
+cores) and the persistent compilation cache as configured (`CWJAX_CACHE_DIR`; run twice,
+or set `CWJAX_CACHE_DIR=off`, to see the study with and without compiles).
 
 Reports the wall time of every stage (turbulent fields, loads, compile, steady-state solve),
 time per run, solver steps, peak memory (ru_maxrss) and the loop/vmap ratio. Compile times
@@ -10,9 +17,11 @@ are measured by ahead-of-time `lower().compile()`, so the timed calls contain no
 ("first call dropped"). The vmapped and looped peaks are compared as a check. The last line
 is machine-readable:
 
-    study_wall_s=<s> compile_s=<s> runs=<n> loop_ratio=<ratio>
+    study_wall_s=<s> vmap_wall_s=<s> compile_s=<s> runs=<n> loop_ratio=<ratio> workers=<n>
 
-`study_wall_s` is fields + loads + compile + vmapped solve of the constant-wind matrix.
+`study_wall_s` is the wall time of the full `cwjax paper` (32 runs on defaults, `--quick`:
+the quick matrix), outputs included; `vmap_wall_s` is fields + loads + compile + vmapped
+solve of the constant-wind matrix (what `study_wall_s` meant before issue 12).
 """
 
 from __future__ import annotations
@@ -21,7 +30,11 @@ import argparse
 import os
 import platform
 import resource
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import jax
 import jax.numpy as jnp
@@ -47,7 +60,16 @@ def main() -> None:
         default=None,
         help="loop over only the first N runs (ratio extrapolated per run)",
     )
+    ap.add_argument("--workers", default=None, help="passed on to `cwjax paper`")
+    ap.add_argument(
+        "--study-only", action="store_true", help="only the `cwjax paper` run (no vmap/loop)"
+    )
     args = ap.parse_args()
+
+    study_wall, workers = _cli_study(args)
+    if args.study_only:
+        print(f"study_wall_s={study_wall:.1f} workers={workers}")
+        return
 
     opts = paper_options(quick=args.quick)
     opts = type(opts)(
@@ -84,7 +106,7 @@ def main() -> None:
     t0 = time.perf_counter()
     out = jax.block_until_ready(compiled(vehicle, T, L, V, settings))
     vmap_s = time.perf_counter() - t0
-    study_wall = time.perf_counter() - t_all
+    vmap_wall = time.perf_counter() - t_all
     steps = np.asarray(out.num_steps)
     print(
         f"vmap: compile {compile_s:.1f} s, solve {vmap_s:.1f} s for {len(scen)} runs "
@@ -128,9 +150,30 @@ def main() -> None:
         f"runs/s; peak memory {_rss_mb():.0f} MB"
     )
     print(
-        f"study_wall_s={study_wall:.1f} compile_s={compile_s:.1f} runs={len(scen)} "
-        f"loop_ratio={ratio:.2f}"
+        f"study_wall_s={study_wall:.1f} vmap_wall_s={vmap_wall:.1f} compile_s={compile_s:.1f} "
+        f"runs={len(scen)} loop_ratio={ratio:.2f} workers={workers}"
     )
+
+
+def _cli_study(args) -> tuple[float, str]:
+    """Wall time [s] of `cwjax paper` (defaults, or `--quick`) in a subprocess."""
+    cli = Path(sys.executable).with_name("cwjax")
+    with tempfile.TemporaryDirectory(prefix="cwjax-bench-paper-") as out:
+        cmd = [str(cli), "paper", "--out", out] + (["--quick"] if args.quick else [])
+        if args.workers is not None:
+            cmd += ["--workers", str(args.workers)]
+        print("+", " ".join(cmd), flush=True)
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        wall = time.perf_counter() - t0
+        batch = [
+            line
+            for line in (Path(out) / "timings.txt").read_text().splitlines()
+            if line.startswith("batch")
+        ]
+    workers = args.workers or os.environ.get("CWJAX_WORKERS") or str(os.cpu_count())
+    print(f"cwjax paper: {wall:.1f} s wall ({'; '.join(batch)})", flush=True)
+    return wall, workers
 
 
 if __name__ == "__main__":

@@ -1,4 +1,12 @@
-"""Test-wide JAX settings: float64 and strict rank promotion, set once.
+"""Test-wide JAX settings: float64 and strict rank promotion, set once; a persistent
+compilation cache shared by the pytest-xdist workers; studies in one process by default.
+
+Compile cache: `$CWJAX_CACHE_DIR` if set (a developer keeps compiles between sessions with
+e.g. `CWJAX_CACHE_DIR=~/.cache/cwjax/jax`), else a fresh temporary directory per pytest
+session, made by the controlling process before the xdist workers start (they inherit it
+through the environment, so a program compiled by one worker is loaded by the other) and
+removed at the end. `CWJAX_CACHE_DIR=off` turns it off. `CWJAX_WORKERS` defaults to 1 here
+(the xdist workers already use the cores; tests that exercise `--workers` pass it).
 
 Diagnostics: with `CWJAX_COMPILE_LOG=DIR` set, every JAX trace/lowering/compile longer than
 0.5 s is appended to `DIR/compiles-<pid>.tsv` (test id, stage, seconds), so the cost of the
@@ -6,12 +14,34 @@ suite's compiles can be attributed per test file (`benchmarks/README.md`, test-s
 """
 
 import os
+import shutil
+import tempfile
 
-import jax
-import pytest
+# strict rank promotion in spawned `--workers` processes too (they read it from the env)
+os.environ.setdefault("JAX_NUMPY_RANK_PROMOTION", "raise")
+
+import jax  # noqa: E402
+import pytest  # noqa: E402
 
 jax.config.update("jax_enable_x64", True)
 jax.config.update("jax_numpy_rank_promotion", "raise")
+
+_SESSION_CACHE = "CWJAX_TEST_SESSION_CACHE"  # set when this session made the directory
+os.environ.setdefault("CWJAX_WORKERS", "1")
+if not os.environ.get("CWJAX_CACHE_DIR"):
+    os.environ["CWJAX_CACHE_DIR"] = tempfile.mkdtemp(prefix="cwjax-test-cache-")
+    os.environ[_SESSION_CACHE] = os.environ["CWJAX_CACHE_DIR"]
+
+from cwjax.studies._compile_cache import enable_compile_cache  # noqa: E402
+
+enable_compile_cache()
+
+
+def pytest_unconfigure(config):
+    made = os.environ.get(_SESSION_CACHE)
+    if made and not hasattr(config, "workerinput"):  # the controller (or a plain run)
+        shutil.rmtree(made, ignore_errors=True)
+
 
 _LOG_DIR = os.environ.get("CWJAX_COMPILE_LOG")
 _current = {"test": "(collection)"}

@@ -146,3 +146,34 @@ def test_en14363_percentiles_against_numpy():
     )
     np.testing.assert_allclose(np.asarray(lo), np.quantile(filt, 0.0015, axis=0), rtol=1e-9)
     np.testing.assert_allclose(np.asarray(hi), np.quantile(filt, 0.9985, axis=0), rtol=1e-9)
+
+
+@pytest.mark.parametrize("window", [2.0, 1.0, 3.0])
+def test_window_mean_of_an_oscillation_is_exact_and_sampled_means_alias(window):
+    """A 4 m⁻¹ oscillation (period 0.25 m, the wheelset modes at 100 mph) on 0.5 m samples:
+    from its exact running integral `window_mean` gives the analytic moving average,
+    `sin(k s) · sin(k w/2)/(k w/2)` (windows whose half is a whole number of samples);
+    `sliding_mean` of the samples sees only an alias."""
+    s = 0.5 * np.arange(80)
+    k = 2.0 * np.pi * 4.0 + 0.3  # rad/m
+    cumulative = (1.0 - np.cos(k * s)) / k  # ∫_0^s sin(k u) du
+    got = np.asarray(m.window_mean(cumulative, s, window))
+    h = 0.5 * window
+    inner = (s - h >= s[0]) & (s + h <= s[-1])
+    exact = np.sin(k * s) * np.sin(k * h) / (k * h)
+    np.testing.assert_allclose(got[inner], exact[inner], rtol=0, atol=1e-12)
+    sampled = np.asarray(m.sliding_mean(np.sin(k * s), s, window))
+    assert np.max(np.abs(sampled[inner] - exact[inner])) > 0.1  # aliased
+    if window == 2.0:  # cut window at the start: the mean over [0, 1 m] inside the record
+        assert got[0] == pytest.approx((1.0 - np.cos(k * h)) / (k * h), abs=1e-12)
+
+
+def test_window_mean_of_a_piecewise_linear_signal_equals_sliding_mean():
+    x = _signal(3, seed=2)
+    ds = S[1] - S[0]
+    c = np.concatenate([np.zeros((1, 3)), np.cumsum(0.5 * ds * (x[1:] + x[:-1]), 0)], 0)
+    np.testing.assert_allclose(
+        np.asarray(m.window_mean(c, S, 2.0)), np.asarray(m.sliding_mean(x, S, 2.0)), rtol=1e-11
+    )
+    with pytest.raises(ValueError, match="window"):
+        m.window_mean(c, S, 0.0)

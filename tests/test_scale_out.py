@@ -1,14 +1,17 @@
 """Scale-out of the risk study (issue 7 §4): the seed axis split over two (forced) CPU
 devices, and the Dask driver on a real `LocalCluster` with two worker processes. Both must
-give, per seed, bit for bit what one process on one device gives.
+give, per seed, bit for bit what one process on one device gives. And `--workers` (issue 12
+§4): a short paper study over two spawned worker processes equals the one-process study bit
+for bit, the workers loading the parent's compile from the persistent cache (§5).
 
 jax's host device count must be forced before jax starts, so the sharded run happens in a
 subprocess: one of the Dask worker processes, started with
 `XLA_FLAGS=--xla_force_host_platform_device_count=2` (the vehicle compile, ≈ 40 s of CPU per
 process and device, is the cost of these tests: the workers compile the one-device program
 for the Dask run anyway, and the sharded run on the same worker adds only the compile for
-its second device. JAX's persistent compilation cache was tried and did not store the
-solve's program — probably because it contains host callbacks, which jax does not cache).
+its second device. The Dask workers use the session's persistent compilation cache
+(tests/conftest.py), but they compile a 2-device program variant the main process never
+built, so they still compile).
 """
 
 from __future__ import annotations
@@ -108,3 +111,51 @@ def test_dask_local_cluster_equals_single_process(cluster_runs):
     assert st["n_samples"] + st["n_failed"] == SPEC.samples
     ok = local["plain_ok"].astype(bool)
     assert st["p_exceed_1_0"] == np.mean(local["plain_peak_unloading"][ok] >= 1.0)
+
+
+def test_paper_workers_equal_one_process_and_share_the_compile():
+    """Two runs of a short paper matrix in this process, then over two worker processes:
+    every `RunMetrics` field identical bit for bit, and the workers compiled nothing new —
+    they loaded this process's `run_one` executable from the persistent cache (one entry)."""
+    import glob
+
+    import jax
+
+    from cwjax.studies import PaperLayout, PaperOptions, paper_study
+
+    opts = PaperOptions(
+        layout=PaperLayout.quick(),
+        cases=("A",),
+        winds=(0.0, 22.0),
+        twists=(126.0,),
+        sudden_winds=(),
+    )
+    one = paper_study(opts, workers=1)
+    cache = jax.config.jax_compilation_cache_dir
+    entries = sorted(glob.glob(os.path.join(cache, "jit_run_one-*")))
+    assert len(entries) >= 1
+    two = paper_study(opts, workers=2)
+    assert one.timings["batches"][0]["workers"] == 1
+    assert two.timings["batches"][0]["workers"] == 2
+    assert [s.label for s in one.scenarios] == [s.label for s in two.scenarios]
+    for name, a in vars(one.metrics).items():
+        np.testing.assert_array_equal(np.asarray(getattr(two.metrics, name)), a, name)
+    np.testing.assert_array_equal(one.side_force, two.side_force)
+    assert one.failures == two.failures == []
+    # (fails spuriously if cwjax's source is edited while the test runs: the workers import
+    # the new code, this process traced the old)
+    assert sorted(glob.glob(os.path.join(cache, "jit_run_one-*"))) == entries
+
+
+def test_risk_workers_equal_one_process():
+    """`monte_carlo(workers=2)`: blocks of `width` seeds over two worker processes, merged
+    in seed order — bit for bit the one-process study."""
+    from cwjax.studies import monte_carlo
+
+    one = monte_carlo(SPEC, width=WIDTH, workers=1)
+    two = monte_carlo(SPEC, width=WIDTH, workers=2)
+    assert two.timings["workers"] == 2
+    for name in PEAK_FIELDS:
+        a = np.asarray(getattr(one.peaks[WIND], name))
+        np.testing.assert_array_equal(np.asarray(getattr(two.peaks[WIND], name)), a, name)
+    assert one.stats == two.stats

@@ -156,6 +156,7 @@ def test_cli_writes_outputs(result, problem, tmp_path, monkeypatch, capsys):
         mc_threshold=0.6,
         mc_tau=0.02,
         no_figures=False,
+        workers=1,
     )
     assert cli.run(args, point=POINT) == 0
     for name in (

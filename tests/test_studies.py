@@ -192,6 +192,12 @@ def test_constant_wind_wraps_the_field(setup):
     np.testing.assert_allclose(np.asarray(w.velocity(x, 0.0)), [0.0, 10.0], atol=1e-12)
 
 
+def _trapezoid_cumulative(x, d):
+    ds = np.diff(np.asarray(d))[:, None]
+    steps = 0.5 * ds * (x[1:] + x[:-1])
+    return np.concatenate([np.zeros_like(x[:1]), np.cumsum(steps, axis=0)], axis=0)
+
+
 class _FakeTraj:
     """The fields of `cwjax.solve.Trajectory` that `derailment_metrics` reads."""
 
@@ -200,6 +206,13 @@ class _FakeTraj:
         self.Q, self.Y, self.Q0 = jnp.asarray(Q), jnp.asarray(Y), jnp.asarray(Q0)
         self.unloading_ratio = (self.Q0[None, :] - self.Q) / self.Q0[None, :]
         self.flange_climb_ratio = self.Y / self.Q
+        # running integrals ∫ Q ds, ∫ Y/Q ds of the piecewise-linear signal (trapezoid, the
+        # solve integrates them with the ODE); their window means are the trapezoid
+        # sliding means of `_numpy_sliding_mean`
+        self.cumulative_Q = jnp.asarray(_trapezoid_cumulative(np.asarray(Q), distance))
+        self.cumulative_flange_climb = jnp.asarray(
+            _trapezoid_cumulative(np.asarray(Y) / np.asarray(Q), distance)
+        )
         self.wheelset_offset = jnp.asarray([10.78, 8.22, -8.22, -10.78])
         self.car_roll = jnp.zeros(self.distance.shape)
         self.car_lateral_acceleration = jnp.zeros(self.distance.shape)
@@ -385,3 +398,123 @@ def test_failed_run_is_reported_not_hidden(tmp_path):
     assert "failed at 110.0 m" in report and "max_steps" in report
     fails = (tmp_path / "failures.csv").read_text().splitlines()
     assert len(fails) == 2 and "110.0" in fails[1]
+
+
+# --- --workers (issue 12 §4): checks before any computing, failures named in one line ------
+
+
+@pytest.mark.parametrize("command", ["paper", "risk", "cwc", "sensitivity"])
+@pytest.mark.parametrize("value", ["0", "-1", "999", "two"])
+def test_cli_rejects_bad_workers(command, value, capsys, tmp_path):
+    assert cli_main([command, "--workers", value, "--out", str(tmp_path / "never")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1  # one line, no traceback
+    assert f"--workers = {value!r}" in err or f"--workers = {value}" in err
+    assert "allowed: an integer from 1 to" in err
+    assert not (tmp_path / "never").exists()  # nothing ran, nothing written
+
+
+def test_default_workers_and_env(monkeypatch):
+    import os
+
+    from cwjax.studies._pool import check_workers, default_workers
+
+    monkeypatch.delenv("CWJAX_WORKERS", raising=False)
+    assert default_workers() == (os.cpu_count() or 1)
+    monkeypatch.setenv("CWJAX_WORKERS", "1")
+    assert default_workers() == 1
+    monkeypatch.setenv("CWJAX_WORKERS", "0")
+    with pytest.raises(ValueError, match="CWJAX_WORKERS = 0"):
+        default_workers()
+    for bad in (0, 1.5, True, "2"):
+        with pytest.raises(ValueError, match="workers"):
+            check_workers(bad)
+
+
+def test_failed_unit_is_named_in_one_line():
+    """A unit that raises — here or in a worker process — or a worker that dies ends the
+    study with a `WorkerError` naming the unit (builtin functions as units: no compile)."""
+    import math
+    import os
+
+    from cwjax.studies._pool import WorkerError, Workers
+
+    with Workers(1) as pool:
+        assert pool.map(math.sqrt, [4.0], ["unit 4"]) == [2.0]
+        with pytest.raises(WorkerError, match=r"^unit -1 failed: ValueError: math domain error$"):
+            pool.map(math.sqrt, [-1.0], ["unit -1"])
+    with Workers(2) as pool:
+        assert pool.map(math.sqrt, [4.0, 9.0], ["a", "b"], order=[1, 0]) == [2.0, 3.0]
+        assert len(pool.pids) >= 1 and os.getpid() not in pool.pids
+        with pytest.raises(WorkerError, match=r"^run B failed in a worker process: ValueError"):
+            pool.map(math.sqrt, [1.0, -1.0], ["run A", "run B"])
+    with Workers(2) as pool, pytest.raises(WorkerError, match="run X failed: a worker process"):
+        pool.map(os._exit, [3], ["run X"])
+
+
+def test_cli_reports_a_failed_worker_without_traceback(monkeypatch, capsys, tmp_path):
+    import cwjax.studies
+    from cwjax.studies._pool import WorkerError
+
+    def boom(*args, **kwargs):
+        raise WorkerError("run constant A U=22 m/s twist 1:126 seed 0 failed in a worker process")
+
+    monkeypatch.setattr(cwjax.studies, "paper_study", boom)
+    assert cli_main(["paper", "--quick", "--workers", "1", "--out", str(tmp_path)]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.splitlines() == [
+        "cwjax paper: error: run constant A U=22 m/s twist 1:126 seed 0 failed in a worker process"
+    ]
+
+
+# --- compile once, ever (issue 12 §5) -------------------------------------------------
+
+
+def test_solve_program_has_no_host_callbacks():
+    """JAX does not write programs with host callbacks to its persistent cache: the solve
+    (forward and forward-mode derivative) must have none (trace only, nothing compiles)."""
+    import equinox as eqx
+
+    vehicle = cw.vehicle.manchester_vehicle1()
+    track = cw.track.straight(40.0)
+
+    def callbacks(jaxpr) -> list:
+        found = []
+        for eqn in jaxpr.eqns:
+            if "callback" in eqn.primitive.name:
+                found.append(eqn.primitive.name)
+            for p in eqn.params.values():
+                for q in p if isinstance(p, (list, tuple)) else [p]:
+                    if isinstance(q, jax.extend.core.ClosedJaxpr):
+                        found += callbacks(q.jaxpr)
+                    elif isinstance(q, jax.extend.core.Jaxpr):
+                        found += callbacks(q)
+        return found
+
+    def run(speed):
+        return cw.simulate(vehicle, track, speed).unloading_ratio
+
+    forward = eqx.filter_make_jaxpr(run)(jnp.asarray(30.0))[0]
+    assert callbacks(forward.jaxpr) == []
+    tangent = eqx.filter_make_jaxpr(lambda v: jax.jvp(run, (v,), (jnp.ones(()),)))(
+        jnp.asarray(30.0)
+    )[0]
+    assert callbacks(tangent.jaxpr) == []
+    import equinox._errors as errors
+
+    assert errors.EQX_ON_ERROR == "raise"  # the user's setting is restored after tracing
+
+
+def test_compile_cache_directory_from_env(monkeypatch, tmp_path):
+    from cwjax.studies._compile_cache import cache_dir_from_env
+
+    monkeypatch.setenv("CWJAX_CACHE_DIR", str(tmp_path / "c"))
+    assert cache_dir_from_env() == str(tmp_path / "c")
+    for off in ("off", "OFF", "0", "none"):
+        monkeypatch.setenv("CWJAX_CACHE_DIR", off)
+        assert cache_dir_from_env() is None
+    monkeypatch.delenv("CWJAX_CACHE_DIR")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert cache_dir_from_env() == str(tmp_path / "xdg" / "cwjax" / "jax")
+    # the test session's own cache is on (conftest), shared by the xdist workers
+    assert jax.config.jax_compilation_cache_dir

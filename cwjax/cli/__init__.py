@@ -44,11 +44,18 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    from ..studies._compile_cache import enable_compile_cache
+    from ..studies._pool import WorkerError
+
+    enable_compile_cache()  # compile once, ever: $CWJAX_CACHE_DIR (off: CWJAX_CACHE_DIR=off)
     try:
         return int(args.func(args) or 0)
     except ValueError as err:  # bad input: a clear one-line message, no traceback
         print(f"cwjax {args.command}: error: {err}", file=sys.stderr)
         return 2
+    except WorkerError as err:  # a run failed (in a worker): which one and why, one line
+        print(f"cwjax {args.command}: error: {err}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

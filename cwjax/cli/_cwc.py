@@ -8,6 +8,8 @@ import json
 import math
 from pathlib import Path
 
+from ._workers import add_workers_argument, workers_from
+
 DEFAULT_SPEEDS_KMH = (120.0, 140.0, 160.0, 180.0, 200.0)
 DETAIL_COLUMNS = (
     "train_speed_kmh",
@@ -101,6 +103,7 @@ def register(subparsers) -> None:
         help="fixed solver step [s] instead of adaptive Tsit5",
     )
     p.add_argument("--no-figure", action="store_true", help="skip cwc.png")
+    add_workers_argument(p)
     p.add_argument("--out", default="cwjax-out", help="output folder (default cwjax-out)")
     p.set_defaults(func=run)
 
@@ -169,6 +172,7 @@ def run(args: argparse.Namespace) -> int:
     import time
 
     settings = settings_from_args(args)  # all checks before anything compiles
+    workers = workers_from(args)
     from .. import vehicle as veh_mod
     from ..studies._cwc import characteristic_wind_curves
 
@@ -182,6 +186,7 @@ def run(args: argparse.Namespace) -> int:
         seeds=args.seeds,
         settings=settings,
         progress=lambda s: print(s, flush=True),
+        workers=workers,
     )
     wall = time.perf_counter() - t0
     info = dataclasses.asdict(settings) | {
@@ -190,6 +195,7 @@ def run(args: argparse.Namespace) -> int:
         "wind_models": list(args.wind_models),
         "methods": list(args.methods),
         "seeds": list(args.seeds),
+        "workers": workers,
         "gust_peak_ratio": settings.gust_peak_ratio,
         "wall_s": wall,
         "criterion": "max over both running gears of the sliding-mean mean ΔQ/Q0 of the "

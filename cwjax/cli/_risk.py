@@ -7,6 +7,8 @@ import sys
 import time
 from pathlib import Path
 
+from ._workers import add_workers_argument, workers_from
+
 
 def _winds(text: str) -> tuple:
     try:
@@ -79,6 +81,7 @@ def register(subparsers) -> None:
         help="a 160 m section instead of 320 m (a fast look; the tests use it)",
     )
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    add_workers_argument(p)
     p.set_defaults(func=run)
 
 
@@ -103,6 +106,15 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError("--scheduler and --local-workers exclude each other; give one")
     if (args.scheduler or args.local_workers) and args.devices != 1:
         raise ValueError("--devices applies to a single-process run; Dask workers use one each")
+    dask = bool(args.scheduler or args.local_workers)
+    if dask and args.workers is not None:
+        raise ValueError("--workers and --scheduler/--local-workers exclude each other; give one")
+    if args.devices != 1 and args.workers is not None and workers_from(args) != 1:
+        raise ValueError(
+            f"--workers = {args.workers} with --devices = {args.devices}; allowed: several "
+            "devices in one process (--workers 1) or several worker processes"
+        )
+    workers = 1 if dask or args.devices != 1 else workers_from(args)
     from ..studies._monte_carlo import (
         RiskSpec,
         monte_carlo,
@@ -166,6 +178,7 @@ def run(args: argparse.Namespace) -> int:
             confidence=args.confidence,
             progress=_progress,
             on_wind=on_wind,
+            workers=workers,
         )
     paths = write_risk(result, out, figures=not args.no_figures)
     wall = time.perf_counter() - t0

@@ -8,6 +8,8 @@ import sys
 import time
 from pathlib import Path
 
+from ._workers import add_workers_argument, workers_from
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -68,6 +70,7 @@ def register(subparsers) -> None:
     p.add_argument("--mc-threshold", type=float, default=0.6, help="exceedance level c (0.6)")
     p.add_argument("--mc-tau", type=float, default=0.02, help="sigmoid width τ (0.02)")
     p.add_argument("--no-figures", action="store_true", help="skip tornado.png")
+    add_workers_argument(p)
     p.set_defaults(func=run)
 
 
@@ -126,6 +129,7 @@ def run(args: argparse.Namespace, *, point=None) -> int:
     if args.fd_step is not None and not 1e-8 <= args.fd_step <= 0.1:
         raise ValueError(f"--fd-step = {args.fd_step:g}; allowed range [1e-08, 0.1]")
     ladder = None if args.fd_ladder is None else _ladder_steps(args.fd_ladder)
+    workers = workers_from(args)
     from ..io import write_csv, write_text
     from ..studies import _sensitivity as sens
     from ..studies._sensitivity_outputs import SENSITIVITY_COLUMNS, sensitivity_rows
@@ -141,6 +145,7 @@ def run(args: argparse.Namespace, *, point=None) -> int:
         mode=args.mode,
         relative_steps=None if args.fd_step is None else {n: args.fd_step for n in names},
         progress=_progress,
+        workers=workers,
     )
     out = Path(args.out)
     paths = [

@@ -23,6 +23,7 @@ __all__ = [
     "flange_climb_ratio",
     "unloading_ratio",
     "sliding_mean",
+    "window_mean",
     "peak",
     "smooth_peak",
     "exceedance_length",
@@ -101,22 +102,56 @@ def sliding_mean(x, distance, window=2.0):
     concrete); `window` [m] > 0 (2 m in the paper).
     **Returns** the filtered signal, shape of `x`.
     """
+    x = jnp.asarray(x)
+    ds, lo, hi, covered = _window_bounds("x", x, distance, window)
+    c = _cumulative(x, ds)
+    return (_cumulative_at(x, c, ds, hi) - _cumulative_at(x, c, ds, lo)) / covered
+
+
+def _window_bounds(name, x, distance, window):
+    """Checks, then `(ds, lo, hi, covered)`: the window ends at every sample in samples
+    (cut to the record) and its length inside the record [m], shaped to broadcast on `x`."""
     check_positive("window", window, "m")
     distance = _check_grid(distance)
-    x = jnp.asarray(x)
     if x.shape[0] != distance.shape[0]:
         raise ValueError(
-            f"x has {x.shape[0]} samples along axis 0 but distance has {distance.shape[0]}"
+            f"{name} has {x.shape[0]} samples along axis 0 but distance has {distance.shape[0]}"
         )
     n = x.shape[0]
     ds = (distance[-1] - distance[0]) / (n - 1)
-    c = _cumulative(x, ds)
     k = jnp.arange(n, dtype=ds.dtype)
     half = 0.5 * window / ds
     hi = jnp.clip(k + half, 0.0, n - 1.0)
     lo = jnp.clip(k - half, 0.0, n - 1.0)
     covered = (ds * (hi - lo)).reshape((-1,) + (1,) * (x.ndim - 1))
-    return (_cumulative_at(x, c, ds, hi) - _cumulative_at(x, c, ds, lo)) / covered
+    return ds, lo, hi, covered
+
+
+def window_mean(cumulative, distance, window=2.0):
+    """Centred moving average over `window` [m] from a running integral, along axis 0.
+
+    `cumulative` holds `C(s_i) = ∫_{s_0}^{s_i} x ds` at the samples (e.g. a trajectory's
+    `cumulative_Q`, integrated with the ODE): the mean over `[s_i − window/2, s_i +
+    window/2]` is `(C(s_i + w/2) − C(s_i − w/2)) / w`, exact whatever `x` does between the
+    samples — unlike `sliding_mean` of samples, which aliases oscillations shorter than
+    two sample spacings. `C` between samples is interpolated linearly (exact at the
+    samples, so for `window = 2k·Δs`). Near the ends the window is cut to the record, as in
+    `sliding_mean`.
+
+    **Arguments**: `cumulative` (n, ...) [unit of x · m]; `distance` (n,) [m] uniform grid;
+    `window` [m] > 0. **Returns** the window means (n, ...) [unit of x].
+    """
+    c = jnp.asarray(cumulative)
+    _, lo, hi, covered = _window_bounds("cumulative", c, distance, window)
+    n = c.shape[0]
+
+    def at(u):
+        i = jnp.clip(jnp.floor(u), 0, n - 2).astype(jnp.int32)
+        tau = (u - i).reshape((-1,) + (1,) * (c.ndim - 1))
+        # at a sample (tau = 0) the next one is not read: a failed run's NaN tail stays out
+        return jnp.where(tau > 0, c[i] + tau * (c[i + 1] - c[i]), c[i])
+
+    return (at(hi) - at(lo)) / covered
 
 
 def peak(x, axis=0):

@@ -10,7 +10,9 @@ serves every call with the same shapes and configuration; `jax.vmap` over any ar
 
 from __future__ import annotations
 
+import contextlib
 import math
+import sys
 from typing import Any
 
 import diffrax
@@ -21,7 +23,7 @@ import numpy as np
 
 from .._checks import check_positive, check_range, is_concrete
 from ..metrics import flange_climb_ratio as _flange_climb_ratio
-from ..vehicle._dynamics import RunInputs, evaluate, vector_field
+from ..vehicle._dynamics import RunInputs, evaluate
 from ..vehicle._equilibrium import equilibrium
 from ..vehicle._kinematics import CANT, KAPPA, track_geometry
 from ..vehicle._state import N_DOF
@@ -54,6 +56,10 @@ class Trajectory(eqx.Module):
       g sin φ_t`; `car_vertical_acceleration` (n,) [m/s²] `z̈` (normal to the track plane);
       `car_roll` (n,) [rad] car-body roll relative to the track plane.
     - `state` (n, 62): the ODE state `[q, v]` (index map in `cwjax.vehicle.state`).
+    - `cumulative_Q` (n, 8) [N m] and `cumulative_flange_climb` (n, 8) [m]: the running
+      integrals `∫ Q ds`, `∫ Y/Q ds` from the start of the run (integrated with the
+      state), from which `cwjax.metrics.window_mean` gives exact, alias-free moving
+      averages (the paper's 2 m filter) at every output sample.
     - `ok` bool: solver succeeded and every sample is finite; `result` int: diffrax result
       code (0 = success); `num_steps`, `num_accepted_steps`, `num_rejected_steps` int;
       `distance_reached` [m]: last distance with a finite state;
@@ -73,6 +79,8 @@ class Trajectory(eqx.Module):
     car_vertical_acceleration: Any
     car_roll: Any
     state: Any
+    cumulative_Q: Any
+    cumulative_flange_climb: Any
     ok: Any
     result: Any
     num_steps: Any
@@ -114,6 +122,53 @@ def _adjoint(config):
     return diffrax.RecursiveCheckpointAdjoint(checkpoints=config.checkpoints)
 
 
+@contextlib.contextmanager
+def _input_checks_without_callbacks():
+    """Trace `diffeqsolve`'s own input checks as pure code, so the program is cacheable.
+
+    With traced `t1` and `ts` (they depend on the traced speed), diffrax checks its inputs
+    at run time with `eqx.error_if` — `(t1 − t0)·dt0 ≥ 0`, `saveat.ts` increasing, `ts` in
+    `[t0, t1]` — and equinox's default `EQX_ON_ERROR=raise` compiles each check to host
+    callbacks (`jax.pure_callback`). JAX never writes a program with host callbacks to its
+    persistent compilation cache, so without this every process recompiled the solve.
+    Here those checks use equinox's `"nan"` mode instead (a `lax.cond` that turns the
+    checked value into NaN): no callback, and a violated check — impossible by
+    construction (`ts = (distance − start)/V`, `V > 0`, `ts[0] = t0`, `ts[-1] = t1`) — still
+    ends as a failed run (`ok = False`, non-finite state) instead of a wrong one. Solver
+    failures never used callbacks (`throw=False`; `Trajectory.result`). A user's own
+    `EQX_ON_ERROR` other than `raise` is left alone.
+    """
+    errors = sys.modules.get("equinox._errors")
+    if getattr(errors, "EQX_ON_ERROR", None) != "raise":
+        yield
+        return
+    errors.EQX_ON_ERROR = "nan"
+    try:
+        yield
+    finally:
+        errors.EQX_ON_ERROR = "raise"
+
+
+def _augmented_field(t, y, inputs: RunInputs):
+    """The vehicle ODE (`vector_field`, first 62 entries) plus the rates of the running
+    distance integrals `∫ Q ds` [N m] and `∫ Y/Q ds` [m] of the 8 wheels (`V Q`, `V Y/Q`).
+
+    Integrating them with the solver gives the exact moving averages of the wheel loads and
+    ratios over any window (`cwjax.metrics.window_mean`) whatever the output spacing: a
+    moving average of *samples* aliases the wheelset modes (160–196 Hz, periods of
+    0.2–0.3 m at 100 mph) that the twist faults excite, and with 0.5 m samples moved the
+    2 m peak ΔQ/Q by up to ±0.1 (docs/performance.md, "Exact moving averages").
+    """
+    n = 2 * N_DOF
+    q, v = y[:N_DOF], y[N_DOF:n]
+    ev = evaluate(inputs, t, q, v)
+    Q = ev.wheel.Q.reshape(8)
+    Y = ev.wheel.Y.reshape(8)
+    V = inputs.speed
+    rates = jnp.concatenate([V * Q, V * _flange_climb_ratio(Y, Q)])
+    return jnp.concatenate([v, ev.acceleration, rates])
+
+
 @eqx.filter_jit
 def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int):
     veh = inputs.vehicle
@@ -127,7 +182,8 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
     q0_wheels = jnp.broadcast_to(veh.static_wheel_load(), (8,))
 
     q_init, eq_res = equilibrium(inputs, iterations=config.equilibrium_iterations)
-    y0 = jnp.concatenate([q_init, jnp.zeros(N_DOF)])
+    # state [q, v] plus the running distance integrals of Q and Y/Q (_augmented_field)
+    y0 = jnp.concatenate([q_init, jnp.zeros(N_DOF + 16)])
 
     if config.constant_step is not None:
         controller = diffrax.ConstantStepSize()
@@ -137,21 +193,23 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
             rtol=config.rtol, atol=config.atol, pcoeff=config.pcoeff, icoeff=config.icoeff
         )
         dt0 = config.dt0
-    sol = diffrax.diffeqsolve(
-        diffrax.ODETerm(vector_field),
-        _solver(config.solver),
-        t0=0.0,
-        t1=t1,
-        dt0=dt0,
-        y0=y0,
-        args=inputs,
-        saveat=diffrax.SaveAt(ts=ts),
-        stepsize_controller=controller,
-        max_steps=max_steps,
-        adjoint=_adjoint(config),
-        throw=False,
-    )
-    ys = sol.ys
+    with _input_checks_without_callbacks():
+        sol = diffrax.diffeqsolve(
+            diffrax.ODETerm(_augmented_field),
+            _solver(config.solver),
+            t0=0.0,
+            t1=t1,
+            dt0=dt0,
+            y0=y0,
+            args=inputs,
+            saveat=diffrax.SaveAt(ts=ts),
+            stepsize_controller=controller,
+            max_steps=max_steps,
+            adjoint=_adjoint(config),
+            throw=False,
+        )
+    ys = sol.ys[:, : 2 * N_DOF]
+    integrals = sol.ys[:, 2 * N_DOF :]
 
     def sample(t, y):
         ev = evaluate(inputs, t, y[:N_DOF], y[N_DOF:])
@@ -163,7 +221,7 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
     Q = ev.wheel.Q.reshape(n, 8)
     Y = ev.wheel.Y.reshape(n, 8)
     q0b = jnp.broadcast_to(q0_wheels[None, :], (n, 8))
-    finite = jnp.all(jnp.isfinite(ys), axis=-1)
+    finite = jnp.all(jnp.isfinite(sol.ys), axis=-1)
     reached = jnp.max(jnp.where(finite, distance, distance[0]))
     ok = (sol.result._value == 0) & jnp.all(finite)
     kappa, cant = geo[:, KAPPA], geo[:, CANT]
@@ -183,6 +241,8 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
         car_vertical_acceleration=ev.acceleration[:, 1],
         car_roll=ys[:, 2],
         state=ys,
+        cumulative_Q=integrals[:, :8],
+        cumulative_flange_climb=integrals[:, 8:],
         ok=ok,
         result=sol.result._value,
         num_steps=sol.stats["num_steps"],

@@ -44,6 +44,7 @@ from ..aero import AeroLoads, class365_leading_car
 from ..solve import SimulationConfig, simulate
 from ..track import straight
 from ..vehicle._quasistatic import ThreeMassModel, quasi_static_response
+from ._compile_cache import enable_compile_cache
 from ._cwc_loads import hat_loads, turbulent_loads
 from ._roots import illinois, newton_bracketed
 
@@ -444,6 +445,32 @@ def critical_wind(
     }
 
 
+def _cwc_unit(payload) -> list:
+    """One unit of `characteristic_wind_curves`: the critical winds of one train speed, wind
+    model and seed, quasi-static first (its root starts Newton): `[(method, result), …]`."""
+    vehicle, layout, model, speed, wind, seed, methods = payload
+    criterion = criterion_function(vehicle, layout) if "dynamic" in methods else None
+    outs, qs = [], None
+    for method in ("quasi-static", "dynamic"):
+        if method not in methods:
+            continue
+        out = critical_wind(
+            vehicle,
+            layout,
+            speed,
+            wind,
+            method,
+            criterion=criterion,
+            model=model,
+            initial=qs["critical_wind_m_s"] if qs is not None else None,
+            seed=seed,
+        )
+        if method == "quasi-static":
+            qs = out
+        outs.append((method, out))
+    return outs
+
+
 def characteristic_wind_curves(
     vehicle,
     speeds_kmh: Sequence[float],
@@ -453,14 +480,21 @@ def characteristic_wind_curves(
     seeds: Sequence[int] | None = None,
     settings: CWCSettings | None = None,
     progress: Callable[[str], None] | None = None,
+    workers: int = 1,
 ) -> tuple[list[dict], list[dict]]:
     """All CWC rows: `(rows, details)`.
 
     `rows`: dicts with `CSV_COLUMNS` (km/h at this edge only); `details`: the same plus
     `seed`, `converged`, `evaluations`, `newton_steps`, `bisection_steps`, `peak`, `wall_s`.
     Turbulent wind with several `seeds` gives one row per seed (`wind_model`
-    `turbulent_seed<N>`) and their mean (`turbulent_mean`).
+    `turbulent_seed<N>`) and their mean (`turbulent_mean`). `workers` processes share the
+    (train speed, wind model, seed) units (1: all in this process; `cwjax.studies._pool`);
+    every unit runs the same compiled criterion on the same layout (sized for all speeds),
+    so the critical winds do not depend on `workers` (bit for bit).
     """
+    from ._pool import Workers, check_workers
+
+    workers = check_workers(workers)
     settings = settings or CWCSettings()
     for w in wind_models:
         if w not in WIND_MODELS:
@@ -472,61 +506,68 @@ def characteristic_wind_curves(
     seeds = [settings.seed] if not seeds else [int(x) for x in seeds]
     layout = cwc_layout(vehicle, speeds, settings)
     model = ThreeMassModel.from_vehicle(vehicle)
-    criterion = criterion_function(vehicle, layout) if "dynamic" in methods else None
+    methods = tuple(methods)
+    units = [
+        (kmh, v, wind, seed)
+        for kmh, v in zip(speeds_kmh, speeds, strict=True)
+        for wind in wind_models
+        for seed in (seeds if wind == "turbulent" else [None])
+    ]
+
+    def label(kmh, wind, seed):
+        if wind == "turbulent" and len(seeds) > 1:
+            return f"turbulent_seed{seed}"
+        return wind
+
+    def finished(i, outs):
+        kmh, _, wind, seed = units[i]
+        for method, out in outs:
+            if progress:
+                progress(
+                    f"{kmh:g} km/h {label(kmh, wind, seed)} {method}: U* = "
+                    f"{out['critical_wind_m_s']:.3f} m/s ({out['evaluations']} runs, "
+                    f"{out['wall_s']:.1f} s)"
+                )
+
+    enable_compile_cache()
+    with Workers(workers) as pool:
+        results = pool.map(
+            _cwc_unit,
+            [(vehicle, layout, model, v, wind, seed, methods) for _, v, wind, seed in units],
+            [
+                f"{kmh:g} km/h {wind}" + ("" if seed is None else f" seed {seed}")
+                for kmh, _, wind, seed in units
+            ],
+            on_result=finished,
+        )
     rows, details = [], []
-    for kmh, v in zip(speeds_kmh, speeds, strict=True):
-        for wind in wind_models:
-            seed_list = seeds if wind == "turbulent" else [None]
-            for seed in seed_list:
-                qs = None
-                for method in ("quasi-static", "dynamic"):
-                    if method not in methods:
-                        continue
-                    init = qs["critical_wind_m_s"] if qs is not None else None
-                    out = critical_wind(
-                        vehicle,
-                        layout,
-                        v,
-                        wind,
-                        method,
-                        criterion=criterion,
-                        model=model,
-                        initial=init,
-                        seed=seed,
-                    )
-                    if method == "quasi-static":
-                        qs = out
-                    label = wind
-                    if wind == "turbulent" and len(seeds) > 1:
-                        label = f"turbulent_seed{seed}"
-                    row = {
-                        "train_speed_kmh": float(kmh),
-                        "critical_wind_m_s": out["critical_wind_m_s"],
-                        "wind_model": label,
-                        "method": method,
-                    }
-                    rows.append(row)
-                    details.append(
-                        row
-                        | {
-                            k: out[k]
-                            for k in (
-                                "converged",
-                                "evaluations",
-                                "newton_steps",
-                                "bisection_steps",
-                                "peak",
-                                "wall_s",
-                            )
-                        }
-                        | {"seed": -1 if seed is None else seed}
-                    )
-                    if progress:
-                        progress(
-                            f"{kmh:g} km/h {label} {method}: U* = "
-                            f"{out['critical_wind_m_s']:.3f} m/s ({out['evaluations']} runs, "
-                            f"{out['wall_s']:.1f} s)"
+    for kmh in speeds_kmh:
+        for (u_kmh, _, wind, seed), outs in zip(units, results, strict=True):
+            if u_kmh != kmh:
+                continue
+            for method, out in outs:
+                row = {
+                    "train_speed_kmh": float(kmh),
+                    "critical_wind_m_s": out["critical_wind_m_s"],
+                    "wind_model": label(kmh, wind, seed),
+                    "method": method,
+                }
+                rows.append(row)
+                details.append(
+                    row
+                    | {
+                        k: out[k]
+                        for k in (
+                            "converged",
+                            "evaluations",
+                            "newton_steps",
+                            "bisection_steps",
+                            "peak",
+                            "wall_s",
                         )
+                    }
+                    | {"seed": -1 if seed is None else seed}
+                )
         if "turbulent" in wind_models and len(seeds) > 1:
             for method in methods:
                 vals = [

@@ -45,6 +45,7 @@ from ..solve import failure_report, simulate
 from ..track import PAPER_CASES
 from ..vehicle import class365_like
 from ..wind import WindField, spectral_factors, synthesize
+from ._compile_cache import enable_compile_cache
 from ._risk_statistics import convergence_table, risk_statistics
 from ._scenarios import PaperLayout, paper_scenarios, scenario_track, wind_key
 from ._sweep import _member, settings_for
@@ -491,6 +492,7 @@ def monte_carlo(
     coefficients=None,
     progress: Callable[[str], None] | None = None,
     on_wind: Callable[[RiskResult], None] | None = None,
+    workers: int = 1,
 ) -> RiskResult:
     """Run the Monte Carlo risk study of `spec` (module docstring) → `RiskResult`.
 
@@ -499,11 +501,22 @@ def monte_carlo(
     default width; `devices` local devices to shard each block over
     (`cwjax.studies._sharding`); `confidence` of the intervals (0.95); `vehicle`,
     `coefficients` (the presets by default); `progress` gets one-line messages; `on_wind`
-    gets the result so far after every mean wind (so a caller can write it).
+    gets the result so far after every mean wind (so a caller can write it); `workers`
+    processes to spread the blocks of `width` seeds of every wind over (1: all in this
+    process; `cwjax.studies._pool`; only with `devices = 1`). A realisation's result
+    depends on its seed, wind and `width` only, so any `workers` gives the same results
+    bit for bit (tested).
     """
+    from ._pool import check_workers
     from ._sharding import seed_mesh
 
     spec = RiskSpec() if spec is None else spec
+    workers = check_workers(workers)
+    if workers > 1 and devices != 1:
+        raise ValueError(
+            f"devices = {devices} with workers = {workers}; allowed: several devices in one "
+            "process (workers = 1) or several worker processes with one device each"
+        )
     mesh = None if devices == 1 else seed_mesh(int(devices))
     check_range("confidence", confidence, "", low=0.5, high=1.0, high_inclusive=False)
     if memory_bytes is not None:
@@ -528,13 +541,11 @@ def monte_carlo(
         f"{width} × {devices} device(s) (the first block compiles)"
     )
     peaks: dict = {}
-    result = None
-    for u in spec.mean_winds:
-        t0 = time.perf_counter()
-        peaks[u] = run_seeds(problems[u], spec.seeds, width=width, mesh=mesh, progress=say)
-        timings[f"wind_{u:g}_s"] = time.perf_counter() - t0
+    state = {"result": None}
+
+    def wind_done(u):
         timings["total_s"] = time.perf_counter() - t_start
-        result = assemble(
+        state["result"] = assemble(
             spec,
             peaks,
             confidence=confidence,
@@ -543,7 +554,63 @@ def monte_carlo(
             devices=devices,
             timing=first.timing,
         )
-        say(summary_line(result, u))
+        say(summary_line(state["result"], u))
         if on_wind is not None:
-            on_wind(result)
-    return result
+            on_wind(state["result"])
+
+    enable_compile_cache()
+    if workers == 1:
+        for u in spec.mean_winds:
+            t0 = time.perf_counter()
+            peaks[u] = run_seeds(problems[u], spec.seeds, width=width, mesh=mesh, progress=say)
+            timings[f"wind_{u:g}_s"] = time.perf_counter() - t0
+            wind_done(u)
+        return state["result"]
+    _pooled_winds(spec, problems, width, workers, peaks, timings, t_start, wind_done, say)
+    return state["result"]
+
+
+def _risk_block(payload) -> Peaks:
+    """One unit of `monte_carlo(workers > 1)`: `(problem, seeds, width)` → `Peaks` of
+    those ≤ `width` seeds (one compiled block of `width`, as in `run_seeds`)."""
+    problem, seeds, width = payload
+    return run_seeds(problem, seeds, width=width)
+
+
+def _pooled_winds(spec, problems, width, workers, peaks, timings, t_start, wind_done, say):
+    """Every block of `width` seeds of every wind over `workers` processes, merged back in
+    seed order; `wind_done(u)` for each wind in order as soon as it and the ones before it
+    are complete."""
+    from ._pool import Workers
+
+    seeds = spec.seeds
+    blocks = [seeds[i : i + width] for i in range(0, seeds.size, width)]
+    units = [(u, b) for u in spec.mean_winds for b in blocks]
+    parts: dict = {u: [None] * len(blocks) for u in spec.mean_winds}
+    left = {u: len(blocks) for u in spec.mean_winds}
+    pending = list(spec.mean_winds)
+
+    timings["workers"] = float(workers)
+    with Workers(workers) as pool:
+
+        def finished(i, res):
+            u, _ = units[i]
+            parts[u][i % len(blocks)] = res
+            left[u] -= 1
+            say(
+                f"U = {u:g} m/s: {len(blocks) - left[u]}/{len(blocks)} blocks of {width} "
+                f"realisations ({time.perf_counter() - t_start:.1f} s)"
+            )
+            timings["worker_processes"] = float(len(pool.pids))
+            while pending and left[pending[0]] == 0:
+                w = pending.pop(0)
+                peaks[w] = concat_peaks(parts[w])
+                timings[f"wind_{w:g}_done_s"] = time.perf_counter() - t_start
+                wind_done(w)
+
+        pool.map(
+            _risk_block,
+            [(problems[u], b, width) for u, b in units],
+            [f"U = {u:g} m/s, seeds {int(b[0])}–{int(b[-1])}" for u, b in units],
+            on_result=finished,
+        )

@@ -205,6 +205,7 @@ def _timings_text(result: PaperResult) -> str:
     lines = [f"fields_s={t['fields']:.2f}", f"loads_s={t['loads']:.2f}"]
     lines += [
         f"batch seed={b['seed']} runs={b['runs']} kind={b['kind']} s={b['s']:.2f}"
+        + (f" workers={b['workers']}" if "workers" in b else "")
         for b in t["batches"]
     ]
     lines.append(f"total_s={t.get('total', float('nan')):.2f}")

@@ -1,10 +1,13 @@
-"""The paper's study end to end: scenarios → winds → loads → one vmapped sweep → results.
+"""The paper's study end to end: scenarios → winds → loads → one compiled run each → results.
 
 `paper_study(options)` runs Baker et al.'s matrix (paper-method §4): the constant turbulent
-cross wind for cases A, B, C × U = 0, 10, 15, 22 m/s × twists 1:126, 1:91 (24 runs, one
-`jit`, one `vmap`) and the sudden cross wind (shelter exit) for case A, 1:126, U = 0, 10,
-15, 22 m/s, both twist signs (8 runs, a second call). With several seeds the same compiled
-functions are called once per seed; `on_seed` gets the results so far after every seed, so
+cross wind for cases A, B, C × U = 0, 10, 15, 22 m/s × twists 1:126, 1:91 (24 runs) and the
+sudden cross wind (shelter exit) for case A, 1:126, U = 0, 10, 15, 22 m/s, both twist signs
+(8 runs). Every run is one call of the same jitted `run_one` (one compile per process for
+the whole matrix), the runs spread over `workers` processes, longest first
+(`cwjax.studies._pool`; on a CPU a `vmap` of the matrix bought ≈ 5 % over a loop and makes
+every member wait for the slowest, issue 12). With several seeds the same compiled
+function is called once per seed; `on_seed` gets the results so far after every seed, so
 a caller can write them and nothing finished is lost if a later seed fails.
 
 Randomness: the turbulence of every run comes from `wind_key(seed, U)` (`jax.random.fold_in`
@@ -27,8 +30,10 @@ from .._checks import check_range
 from ..aero import class365_leading_car
 from ..solve import failure_report
 from ..vehicle import class365_like
-from ._scenarios import PaperLayout, Scenario, paper_scenarios, scenario_track, stack
-from ._sweep import RunMetrics, settings_for, sweep
+from ._compile_cache import enable_compile_cache
+from ._pool import Workers, check_workers
+from ._scenarios import PaperLayout, Scenario, paper_scenarios, scenario_track
+from ._sweep import RunMetrics, run_one, settings_for
 from ._winds import loads_at_distance, run_timing, scenario_loads, study_field
 
 __all__ = ["PaperOptions", "PaperResult", "paper_study", "paper_options", "prepare_runs"]
@@ -40,8 +45,8 @@ class PaperOptions(eqx.Module):
     **Fields**: `layout` (`PaperLayout`); `cases` (e.g. `("A", "B", "C")`); `winds` mean
     winds [m/s] of the constant-wind runs; `twists` ratios N (1:N); `sudden_winds` [m/s]
     (empty: no sudden runs); `sudden_case`, `sudden_twist`; `seeds` tuple of ints;
-    `single_batch`: run constant and sudden runs in one `vmap` call (one compile, good for
-    short runs) instead of two (less idle work when the constant matrix has slower cases).
+    `single_batch`: kept for old callers, no effect (every run is compiled once and run on
+    its own since issue 12).
     """
 
     layout: PaperLayout = eqx.field(static=True, default_factory=PaperLayout)
@@ -142,6 +147,19 @@ def _to_numpy(tree):
     return jax.tree.map(np.asarray, tree)
 
 
+def _duration(timing, scenario) -> float:
+    """Simulated time [s] of a run (the longest runs are started first)."""
+    return (timing.end - timing.start) / scenario.speed
+
+
+def _paper_run(payload) -> RunMetrics:
+    """One run of the study (a unit of `Workers.map`): `(vehicle, track, loads, speed,
+    settings)` → its `RunMetrics` as NumPy with a leading axis of 1."""
+    vehicle, track, loads, speed, settings = payload
+    out = jax.block_until_ready(run_one(vehicle, track, loads, speed, settings))
+    return jax.tree.map(lambda x: np.asarray(x)[None], out)
+
+
 def _concat(results: list[RunMetrics]) -> RunMetrics:
     return jax.tree.map(lambda *xs: np.concatenate(xs, axis=0), *results)
 
@@ -176,19 +194,25 @@ def paper_study(
     coefficients=None,
     progress: Callable[[str], None] | None = None,
     on_seed: Callable[[PaperResult], None] | None = None,
+    workers: int = 1,
 ) -> PaperResult:
     """Run the paper study (module docstring) and return a `PaperResult`.
 
     **Arguments**: `options` (`paper_options()` by default); `vehicle` (default
     `cwjax.vehicle.class365_like()`); `coefficients` (default
     `cwjax.aero.class365_leading_car()`); `progress` callable receiving one-line status
-    messages; `on_seed` called with the accumulated `PaperResult` after every seed.
+    messages; `on_seed` called with the accumulated `PaperResult` after every seed;
+    `workers` processes to spread the runs over (1: all in this process;
+    `cwjax.studies._pool`). Every run is its own unit (one jitted `run_one`, longest runs
+    first), so its result depends on nothing else — not on the other runs, the order or
+    the number of workers (bit for bit, tested).
 
     Failed runs do not abort the study: they are listed in `PaperResult.failures` (run,
     case, distance reached, reason) and their peaks are NaN (computed tables must not
     pretend a failed run is fine).
     """
     options = paper_options() if options is None else options
+    workers = check_workers(workers)
     vehicle = class365_like() if vehicle is None else vehicle
     coefficients = class365_leading_car() if coefficients is None else coefficients
     say = progress or (lambda msg: None)
@@ -206,78 +230,86 @@ def paper_study(
     timings: dict = {"fields": 0.0, "loads": 0.0, "batches": []}
     all_scen, all_metrics, all_side, all_roll, failures = [], [], [], [], []
     result = None
-    for seed in options.seeds:
-        scenarios = options.scenarios(seed)
-        tracks, loads, t_fields, t_loads = prepare_runs(
-            options, scenarios, timing, coefficients, seed=seed, progress=say
-        )
-        timings["fields"] += t_fields
-        timings["loads"] += t_loads
-        if options.single_batch:
-            groups = [list(range(len(scenarios)))]
-        else:
-            kinds = ("constant", "sudden")
-            groups = [[i for i, s in enumerate(scenarios) if s.scenario == k] for k in kinds]
-            groups = [g for g in groups if g]
-        seed_metrics: list = [None] * len(scenarios)
-        for group in groups:
-            kind = "+".join(sorted({scenarios[i].scenario for i in group}))
-            msg = f"seed {seed}: solving {len(group)} {kind} runs in one vmap"
-            say(msg + " (the first call compiles)")
+    enable_compile_cache()
+    with Workers(workers) as pool:
+        for seed in options.seeds:
+            scenarios = options.scenarios(seed)
+            tracks, loads, t_fields, t_loads = prepare_runs(
+                options, scenarios, timing, coefficients, seed=seed, progress=say
+            )
+            timings["fields"] += t_fields
+            timings["loads"] += t_loads
+            order = sorted(range(len(scenarios)), key=lambda i: -_duration(timing, scenarios[i]))
+            seed_metrics: list = [None] * len(scenarios)
             t0 = time.perf_counter()
-            with _Heartbeat(progress, msg):
-                out = sweep(
-                    vehicle,
-                    stack([tracks[i] for i in group]),
-                    stack([loads[i] for i in group]),
-                    jnp.asarray([scenarios[i].speed for i in group]),
-                    settings,
+            done = [0]
+
+            def finished(i, out, seed=seed, scenarios=scenarios, t0=t0, done=done):
+                done[0] += 1
+                say(
+                    f"{scenarios[i].label} done ({done[0]}/{len(scenarios)}, "
+                    f"{int(out.num_steps[0])} solver steps, {time.perf_counter() - t0:.1f} s)"
                 )
-                out = _to_numpy(jax.block_until_ready(out))
+
+            msg = f"seed {seed}: solving {len(scenarios)} runs on {pool.n} worker(s)"
+            say(msg + " (the first run of every worker compiles)")
+            with _Heartbeat(progress, msg):
+                outs = pool.map(
+                    _paper_run,
+                    [
+                        (vehicle, tracks[i], loads[i], jnp.asarray(s.speed, float), settings)
+                        for i, s in enumerate(scenarios)
+                    ],
+                    [f"run {s.label}" for s in scenarios],
+                    order=order,
+                    on_result=finished,
+                )
             dt = time.perf_counter() - t0
-            timings["batches"].append({"seed": seed, "runs": len(group), "kind": kind, "s": dt})
-            steps = np.asarray(out.num_steps)
+            kinds = "+".join(sorted({s.scenario for s in scenarios}))
+            timings["batches"].append(
+                {"seed": seed, "runs": len(scenarios), "kind": kinds, "s": dt, "workers": pool.n}
+            )
+            steps = np.concatenate([np.asarray(o.num_steps) for o in outs])
             say(
-                f"seed {seed}: {len(group)} runs done in {dt:.1f} s "
+                f"seed {seed}: {len(scenarios)} runs done in {dt:.1f} s "
                 f"({int(steps.max())} solver steps in the longest run)"
             )
-            for j, i in enumerate(group):
-                seed_metrics[i] = jax.tree.map(lambda x, j=j: x[j : j + 1], out)
-            for f in failure_report(out):
-                i = group[f["case"]]
-                failures.append(
-                    {
-                        "run": len(all_scen) + i,
-                        "label": scenarios[i].label,
-                        "case": scenarios[i].case,
-                        "distance_reached": f["distance_reached"],
-                        "reason": f["reason"],
-                    }
-                )
-                say(
-                    f"FAILED {scenarios[i].label}: reached {f['distance_reached']:.1f} m "
-                    f"({f['reason']})"
-                )
-        dist = np.asarray(seed_metrics[0].distance[0])
-        for s, lo in zip(scenarios, loads, strict=True):
-            all_side.append(loads_at_distance(lo, timing, s.speed, dist))
-            t = (dist - timing.start) / s.speed
-            all_roll.append(np.interp(t, np.asarray(lo.times), np.asarray(lo.roll_moment)))
-        all_scen.extend(scenarios)
-        all_metrics.extend(seed_metrics)
-        timings["total"] = time.perf_counter() - t_start
-        result = PaperResult(
-            options=options,
-            scenarios=list(all_scen),
-            metrics=_mask_failed(_concat(all_metrics)),
-            side_force=np.stack(all_side),
-            roll_moment=np.stack(all_roll),
-            failures=list(failures),
-            timings=dict(timings),
-            timing=timing,
-        )
-        if on_seed is not None:
-            on_seed(result)
+            for i, out in enumerate(outs):
+                seed_metrics[i] = out
+                for f in failure_report(out):
+                    failures.append(
+                        {
+                            "run": len(all_scen) + i,
+                            "label": scenarios[i].label,
+                            "case": scenarios[i].case,
+                            "distance_reached": f["distance_reached"],
+                            "reason": f["reason"],
+                        }
+                    )
+                    say(
+                        f"FAILED {scenarios[i].label}: reached {f['distance_reached']:.1f} m "
+                        f"({f['reason']})"
+                    )
+            dist = np.asarray(seed_metrics[0].distance[0])
+            for s, lo in zip(scenarios, loads, strict=True):
+                all_side.append(loads_at_distance(lo, timing, s.speed, dist))
+                t = (dist - timing.start) / s.speed
+                all_roll.append(np.interp(t, np.asarray(lo.times), np.asarray(lo.roll_moment)))
+            all_scen.extend(scenarios)
+            all_metrics.extend(seed_metrics)
+            timings["total"] = time.perf_counter() - t_start
+            result = PaperResult(
+                options=options,
+                scenarios=list(all_scen),
+                metrics=_mask_failed(_concat(all_metrics)),
+                side_force=np.stack(all_side),
+                roll_moment=np.stack(all_roll),
+                failures=list(failures),
+                timings=dict(timings),
+                timing=timing,
+            )
+            if on_seed is not None:
+                on_seed(result)
     say(f"paper study finished in {time.perf_counter() - t_start:.1f} s, {len(failures)} failed")
     return result
 

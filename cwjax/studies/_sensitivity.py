@@ -55,6 +55,7 @@ from ..aero import class365_leading_car, unsteady_loads
 from ..solve import SimulationConfig, simulate
 from ..track import PAPER_CASES, balance_cant, curve, twist_faults, with_twist_faults
 from ..wind import WindField, seen_by_train, simulate_field
+from ._compile_cache import enable_compile_cache
 from ._scenarios import CASE_DIRECTION, wind_key
 from ._sensitivity_outputs import ranking
 from ._sensitivity_point import (
@@ -388,16 +389,35 @@ class Evaluator:
         return np.asarray(out), grads
 
 
-def central_difference(ev: "Evaluator", x0, i: int, h: float, *, what: str) -> np.ndarray:
-    """`(f(x0 + h e_i) − f(x0 − h e_i)) / 2h` of the two differentiated outputs (2,) with the
-    evaluator's compiled kernel; `RuntimeError` naming `what` if either run fails."""
+def fd_points(x0, i: int, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """`(x0 + h e_i, x0 − h e_i)`, the two runs of a central difference."""
     up, down = np.array(x0, dtype=float), np.array(x0, dtype=float)
     up[i] += h
     down[i] -= h
-    f_up, f_down = ev.value(up), ev.value(down)
+    return up, down
+
+
+def fd_quotient(f_up, f_down, h: float, *, what: str) -> np.ndarray:
+    """`(f_up − f_down) / 2h` of the two differentiated outputs (2,) from two responses;
+    `RuntimeError` naming `what` if either run failed."""
     if f_up[OUTPUTS.index("ok")] != 1.0 or f_down[OUTPUTS.index("ok")] != 1.0:
         raise RuntimeError(f"a finite-difference run for {what} failed")
     return (f_up[:2] - f_down[:2]) / (2.0 * h)
+
+
+def central_difference(ev: "Evaluator", x0, i: int, h: float, *, what: str) -> np.ndarray:
+    """`(f(x0 + h e_i) − f(x0 − h e_i)) / 2h` of the two differentiated outputs (2,) with the
+    evaluator's compiled kernel; `RuntimeError` naming `what` if either run fails."""
+    up, down = fd_points(x0, i, h)
+    return fd_quotient(ev.value(up), ev.value(down), h, what=what)
+
+
+def _evaluation(payload):
+    """One unit of `sensitivity_study`: `(problem, mode, kind, x)` → `ev.gradients(x)`
+    (`kind = "gradients"`) or `ev.value(x)` (`"value"`) of an `Evaluator(problem, mode)`."""
+    problem, mode, kind, x = payload
+    ev = Evaluator(problem, mode)
+    return ev.gradients(x) if kind == "gradients" else ev.value(x)
 
 
 #: Relative central-difference steps `h = r·|x|` (docs/sensitivity.md), 1e-6 for every
@@ -460,16 +480,25 @@ def sensitivity_study(
     mode: str = "reverse",
     relative_steps: dict | None = None,
     progress=None,
+    workers: int = 1,
 ) -> SensitivityResult:
     """Gradients of the smooth ΔQ/Q and Y/Q peaks at the point, checked by central FD.
 
     **Arguments**: `problem` (`sensitivity_problem`); `mode` `"reverse"` | `"forward"`
     (see `Evaluator`); `relative_steps` {name: r}: FD step `h = r·|x|` (default 1e-6 each,
-    `default_relative_steps`); `progress` callable for one-line status messages.
+    `default_relative_steps`); `progress` callable for one-line status messages; `workers`
+    processes sharing the gradient evaluation and the 2k FD runs (1: all in this process,
+    the gradient first; `cwjax.studies._pool`). Every evaluation is a pure function of `x`
+    with the same compiled kernels, so the result does not depend on `workers` (bit for
+    bit; the worker that takes the gradient compiles its kernel while another compiles
+    the FD kernel).
 
     **Returns** `SensitivityResult`. Raises `ValueError` for bad steps and
     `RuntimeError` if the run at the point fails (a gradient of a failed run means nothing).
     """
+    from ._pool import Workers, check_workers
+
+    workers = check_workers(workers)
     say = progress or (lambda msg: None)
     names = problem.names
     steps_rel = default_relative_steps(names)
@@ -478,28 +507,51 @@ def sensitivity_study(
         if n not in names:
             raise ValueError(f"relative_steps names {n!r}, not one of the parameters {names}")
         check_range(f"relative step of {n}", r, "", low=1e-8, high=0.1)
-    ev = Evaluator(problem, mode)
+    if mode not in ("reverse", "forward"):
+        raise ValueError(f"mode = {mode!r}; allowed: 'reverse', 'forward'")
     x0 = problem.x0
-    timings = {}
-    t0 = time.perf_counter()
-    resp, grads = ev.gradients(x0)
-    timings["gradient_first_call"] = time.perf_counter() - t0
-    if resp[OUTPUTS.index("ok")] != 1.0:
-        raise RuntimeError(
-            f"the run at the operating point failed at "
-            f"{resp[OUTPUTS.index('distance_reached')]:g} m; no sensitivities"
-        )
-    say(f"{mode}-mode gradients in {timings['gradient_first_call']:.1f} s (incl. compile)")
     k = len(names)
-    fd = np.zeros((2, k))
     h = np.array([steps_rel[n] * abs(x0[i]) for i, n in enumerate(names)])
-    t0 = time.perf_counter()
     for i, n in enumerate(names):
         if h[i] == 0.0:
             raise ValueError(f"{n} = 0 at the point: a relative FD step is undefined")
-        fd[:, i] = central_difference(ev, x0, i, h[i], what=n)
+    points = [p for i in range(k) for p in fd_points(x0, i, h[i])]
+    payloads = [(problem, mode, "gradients", x0)]
+    payloads += [(problem, mode, "value", p) for p in points]
+    labels = [f"{mode}-mode gradient at the point"]
+    labels += [f"FD run {n} {sign}h" for n in names for sign in ("+", "−")]
+    timings = {}
+    t0 = time.perf_counter()
+    enable_compile_cache()
+
+    def check_point(resp, grads):
+        timings["gradient_first_call"] = time.perf_counter() - t0
+        if resp[OUTPUTS.index("ok")] != 1.0:
+            raise RuntimeError(
+                f"the run at the operating point failed at "
+                f"{resp[OUTPUTS.index('distance_reached')]:g} m; no sensitivities"
+            )
+        say(f"{mode}-mode gradients in {timings['gradient_first_call']:.1f} s (incl. compile)")
+
+    with Workers(workers) as pool:
+        if pool.n == 1:  # the gradient first: a failed point stops before any FD run
+            resp, grads = pool.map(_evaluation, payloads[:1], labels[:1])[0]
+            check_point(resp, grads)
+            t_fd = time.perf_counter()
+            values = pool.map(_evaluation, payloads[1:], labels[1:])
+        else:
+            t_fd = t0
+            out = pool.map(_evaluation, payloads, labels)
+            resp, grads = out[0]
+            check_point(resp, grads)
+            values = out[1:]
+    fd = np.zeros((2, k))
+    for i, n in enumerate(names):
+        fd[:, i] = fd_quotient(values[2 * i], values[2 * i + 1], h[i], what=n)
         say(f"FD {n}: {fd[0, i]:.6e} (autodiff {grads[0, i]:.6e})")
-    timings["finite_differences"] = time.perf_counter() - t0
+    timings["finite_differences"] = time.perf_counter() - t_fd
+    if pool.n > 1:
+        timings["workers"] = pool.n
     rel = np.array([[relative_error(grads[j, i], fd[j, i]) for i in range(k)] for j in range(2)])
     elasticity = grads * x0[None, :] / resp[:2, None]
     return SensitivityResult(

@@ -6,8 +6,10 @@ one `vmap` over array leaves, whatever the matrix. `run_one` is the same computa
 single run (the Python-loop baseline of the benchmark and the vmap-equals-loop test).
 
 Derailment quantities (Baker et al. §1, paper-method §1): the wheel unloading ΔQ/Q and the
-flange-climb ratio Y/Q of all 8 wheels, each filtered by a 2 m sliding mean in distance
-(`cwjax.metrics.sliding_mean`); then per run the peak ΔQ/Q, the longest distance with
+flange-climb ratio Y/Q of all 8 wheels, each filtered by a 2 m moving average in distance
+— exact, from the running integrals `∫ Q ds`, `∫ Y/Q ds` of the solve
+(`cwjax.metrics.window_mean`; a sliding mean of the 0.5 m samples aliased the wheelset
+modes excited at the twists by up to ±0.1); then per run the peak ΔQ/Q, the longest distance with
 ΔQ/Q ≥ 1 (full unloading, `cwjax.metrics.exceedance_length`, "samples" convention), the
 peak Y/Q, and the wheel and track position of each peak. Positions are those of the wheel:
 body-centre distance plus the wheelset offset.
@@ -106,8 +108,14 @@ def derailment_metrics(traj, window: float) -> RunMetrics:
     valid = jnp.all(jnp.isfinite(traj.Q), axis=-1) & jnp.all(jnp.isfinite(traj.Y), axis=-1)
     raw_dq = jnp.where(valid[:, None], traj.unloading_ratio, 0.0)
     raw_yq = jnp.where(valid[:, None], traj.flange_climb_ratio, 0.0)
-    dq = metrics.sliding_mean(raw_dq, d, window)
-    yq = metrics.sliding_mean(raw_yq, d, window)
+    # exact moving averages from the running integrals of the solve (no aliasing of the
+    # wheelset modes by the output samples; docs/performance.md, "Exact moving averages")
+    q0 = traj.Q0[None, :]
+    dq = (q0 - metrics.window_mean(traj.cumulative_Q, d, window)) / q0
+    yq = metrics.window_mean(traj.cumulative_flange_climb, d, window)
+    dq = jnp.where(valid[:, None], dq, 0.0)
+    yq = jnp.where(valid[:, None], yq, 0.0)
+    del raw_dq, raw_yq
     # a sample whose window reaches past a failure is not trusted either
     reach = d <= traj.distance_reached - 0.5 * window
     valid = valid & (reach | traj.ok)

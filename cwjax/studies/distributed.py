@@ -57,6 +57,9 @@ def run_block(spec: RiskSpec, mean_wind: float, seeds, width: int) -> dict:
     compiled function and `RiskProblem` are built on the first task and reused."""
     import cwjax  # noqa: F401  (float64 on before anything is traced in a fresh worker)
 
+    from ._compile_cache import enable_compile_cache
+
+    enable_compile_cache()  # the worker loads what another process compiled ($CWJAX_CACHE_DIR)
     t0 = time.perf_counter()
     peaks = run_seeds(cached_problem(spec, float(mean_wind)), seeds, width=int(width))
     out = {name: np.asarray(getattr(peaks, name)) for name in PEAK_FIELDS}
