@@ -11,6 +11,14 @@ per simulated second), the cost of a reverse-mode gradient relative to a forward
 peak resident memory. The last line is machine-readable:
 
     speedup_vs_scipy=<ratio> grad_cost_ratio=<ratio> run_s=<seconds>
+        speedup_vs_reference_model=<ratio> reference_run_s=<seconds> max_peak_diff=<x>
+
+`run_s` is the default formulation (rigid track: Hertz contact alone, the reference
+model). The same run also times the compliant-track formulation
+(`cw.vehicle.with_track_stiffness`, the P2-formula track spring in series with the
+contact; docs/performance.md): `speedup_vs_reference_model` = reference s/run ÷ compliant
+s/run, and `max_peak_diff` = the largest difference of the exact 2 m moving-average peaks
+of ΔQ/Q and Y/Q between the two (a model difference, not a numerical one).
 """
 
 from __future__ import annotations
@@ -87,6 +95,28 @@ def main():
         f"peak ΔQ/Q {float(jnp.max(traj.unloading_ratio)):.3f}"
     )
 
+    # --- the compliant-track formulation, same case, same run --------------------------
+    soft = cw.vehicle.with_track_stiffness(veh)
+    run_soft = lambda f, v=V: cw.simulate(soft, track, v, _loads(f, duration), config=config)  # noqa: E731
+    _, t_soft_first = _timed(lambda: run_soft(15e3))
+    tsoft, t_soft = _timed(lambda: run_soft(15.5e3, V - 0.01))
+    peaks = {}
+    for name, tj in (("reference", traj), ("compliant", tsoft)):
+        d = tj.distance
+        dq = (tj.Q0 - cw.metrics.window_mean(tj.cumulative_Q, d, 2.0)) / tj.Q0
+        yq = cw.metrics.window_mean(tj.cumulative_flange_climb, d, 2.0)
+        peaks[name] = (float(jnp.max(dq)), float(jnp.max(yq)))
+    diff = max(abs(a - b) for a, b in zip(peaks["reference"], peaks["compliant"], strict=True))
+    model_ratio = t_run / t_soft
+    print(
+        f"compliant track (k_t = {cw.vehicle.TRACK_STIFFNESS:.3g} N/m per wheel): first call "
+        f"{t_soft_first:.1f} s, steady {t_soft:.2f} s, {int(tsoft.num_steps)} steps "
+        f"({int(tsoft.num_rejected_steps)} rejected), ok={bool(tsoft.ok)}; reference "
+        f"{t_run:.2f} s: speedup {model_ratio:.2f}x; exact 2 m peaks (ΔQ/Q, Y/Q) reference "
+        f"{peaks['reference'][0]:.4f}, {peaks['reference'][1]:.4f}, compliant "
+        f"{peaks['compliant'][0]:.4f}, {peaks['compliant'][1]:.4f} (max diff {diff:.4f})"
+    )
+
     forces = jnp.linspace(0.0, 30e3, batch)
     vrun = jax.vmap(lambda f: cw.simulate(veh, track, V, _loads(f, duration), config=config))
     out, t_vfirst = _timed(lambda: vrun(forces))
@@ -139,7 +169,11 @@ def main():
         f"forward {t_fwd:.3f} s: ratio {ratio:.2f}; grad {np.asarray(g)}"
     )
     print(f"peak memory (ru_maxrss): {_rss_mb():.0f} MB")
-    print(f"speedup_vs_scipy={speedup:.1f} grad_cost_ratio={ratio:.2f} run_s={t_run:.2f}")
+    print(
+        f"speedup_vs_scipy={speedup:.1f} grad_cost_ratio={ratio:.2f} run_s={t_run:.2f} "
+        f"speedup_vs_reference_model={model_ratio:.2f} reference_run_s={t_run:.2f} "
+        f"compliant_run_s={t_soft:.2f} max_peak_diff={diff:.4f}"
+    )
 
 
 if __name__ == "__main__":

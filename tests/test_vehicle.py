@@ -251,6 +251,13 @@ def test_bad_vehicle_raises(vehicle, path, value, match):
         cw.simulate(bad, cw.track.straight(100.0), 30.0)
 
 
+def test_bad_track_stiffness_raises(vehicle):
+    with pytest.raises(
+        ValueError, match=r"wheel_rail.track_stiffness = -1.0 N/m is outside .*\[1e\+06"
+    ):
+        cw.vehicle.with_track_stiffness(vehicle, -1.0)
+
+
 def test_bump_stop_force_matches_table(vehicle):
     bs = vehicle.secondary.bump_stop
     # midway between knots (≥ 2.5 smoothing widths from every kink) and beyond the table
@@ -316,3 +323,88 @@ def test_flange_root_running_is_linearly_stable(flange_root_state):
     worst = lam[np.argmax(lam.real)]
     print(f"least stable eigenvalue {worst.real:.3f} /s at {abs(worst.imag) / 2 / np.pi:.2f} Hz")
     assert np.max(lam.real) < 0.0
+
+
+def test_rail_deflection_solves_the_series_balance():
+    """Compliant track: the rail deflection `w` under a wheel balances the track spring
+    against the Hertz forces of both zones, `k_t w = Σ k_v p^{3/2}` (p the softplus-rounded
+    penetration after the rail moved): checked against SciPy's brentq, and its derivative
+    against central differences."""
+    from scipy.optimize import brentq
+
+    from cwjax.vehicle._wheelrail import _PENETRATION_WIDTH as W
+    from cwjax.vehicle._wheelrail import rail_deflection
+
+    kt = 62e6
+    rng = np.random.default_rng(0)
+    delta = np.stack([rng.uniform(-1e-4, 3e-3, 40), rng.uniform(-2e-3, 2e-3, 40)], -1)
+    kv = np.stack([rng.uniform(5e10, 2e11, 40), rng.uniform(1e9, 1e11, 40)], -1)
+    w = np.asarray(rail_deflection(jnp.asarray(delta), jnp.asarray(kv), kt))
+
+    def balance(x, d, k):
+        p = W * np.logaddexp(0.0, (d - x) / W)
+        return kt * x - np.sum(k * p**1.5)
+
+    ref = [brentq(balance, -1e-3, 1e-2, args=(delta[i], kv[i]), xtol=1e-18) for i in range(40)]
+    np.testing.assert_allclose(w, ref, rtol=1e-9, atol=1e-14)
+    grad = jax.vmap(jax.grad(lambda d, k: rail_deflection(d, k, kt)))(delta, kv)
+    h = 1e-9
+    fd = (
+        np.asarray(rail_deflection(jnp.asarray(delta + [h, 0.0]), jnp.asarray(kv), kt))
+        - np.asarray(rail_deflection(jnp.asarray(delta - [h, 0.0]), jnp.asarray(kv), kt))
+    ) / (2 * h)
+    np.testing.assert_allclose(np.asarray(grad)[:, 0], fd, rtol=1e-5, atol=1e-9)
+
+
+def test_compliant_track_keeps_the_statics_and_softens_the_wheelset_modes(vehicle, solve_eq):
+    """With the P2-formula track stiffness under each wheel the static loads are unchanged
+    (M g / 8 per wheel), the wheelsets sit lower by the rail deflection Q0/k_t, and the
+    wheelset bounce/roll modes on the contact (|λ| ≈ 1.26e3 s⁻¹ on rigid track, the
+    explicit step limit; docs/performance.md) drop to the level of the rest of the
+    spectrum: here (30 m/s, straight) the creep modes, ≈ 470 s⁻¹ (≈ 290 s⁻¹ for case A at
+    100 mph). Only the compliant Jacobian is compiled here (suite time)."""
+    stiff = cw.vehicle.with_track_stiffness(vehicle)
+    assert float(stiff.wheel_rail.track_stiffness) == cw.vehicle.TRACK_STIFFNESS
+    track = cw.track.straight(100.0)
+    out = {}
+    for name, veh in (("rigid", vehicle), ("compliant", stiff)):
+        inp = RunInputs(vehicle=veh, track=track, loads=None, speed=30.0, start=50.0)
+        q, res = solve_eq(inp)
+        assert res < 1e-8
+        Q = np.asarray(evaluate(inp, 0.0, q, jnp.zeros(st.N_DOF)).wheel.Q).reshape(8)
+        np.testing.assert_allclose(Q, float(veh.total_mass * veh.gravity) / 8.0, rtol=1e-10)
+        out[name] = (np.asarray(q), inp)
+    z = st.index("wheelset1", "z")
+    sink = out["rigid"][0][z] - out["compliant"][0][z]
+    q0 = float(vehicle.static_wheel_load())
+    assert sink == pytest.approx(q0 / cw.vehicle.TRACK_STIFFNESS, rel=1e-3)
+    q, inp = out["compliant"]
+    y = jnp.concatenate([jnp.asarray(q), jnp.zeros(st.N_DOF)])
+    jac = np.asarray(jax.jacfwd(lambda x: vector_field(0.0, x, inp))(y))
+    radius = np.max(np.abs(np.linalg.eigvals(jac)))
+    print(f"spectral radius on the compliant track: {radius:.0f} s⁻¹ (rigid: ≈ 1.26e3)")
+    assert radius < 600.0
+
+
+def test_suspension_matches_the_jvp_implementation(vehicle):
+    """The suspension forces with the deflection rates written out by the product rule
+    equal the original jvp form (tests/reference/suspension_jvp.py) on random states in
+    curves, transitions and twists: same wrenches and deflections to round-off."""
+    from reference.suspension_jvp import suspension_wrench_jvp
+
+    from cwjax.vehicle._kinematics import station_offsets, track_geometry
+    from cwjax.vehicle._suspension import suspension_wrench
+
+    track = cw.track.paper_track("A", twist_ratio=126)
+    rng = np.random.default_rng(3)
+    fast = jax.jit(lambda q, v, g, gr: suspension_wrench(vehicle, q, v, g, gr))
+    slow = jax.jit(lambda q, v, g, gr: suspension_wrench_jvp(vehicle, q, v, g, gr))
+    for s in (120.0, 250.0, 601.5, 1001.0):
+        geo, dgeo, _ = track_geometry(track, s + station_offsets(vehicle))
+        q7 = jnp.asarray(rng.normal(scale=5e-3, size=(7, 5)))
+        v7 = jnp.asarray(rng.normal(scale=5e-2, size=(7, 5)))
+        w1, d1 = fast(q7, v7, geo, V100 * dgeo)
+        w2, d2 = slow(q7, v7, geo, V100 * dgeo)
+        np.testing.assert_allclose(np.asarray(d1), np.asarray(d2), rtol=0, atol=1e-15)
+        scale = float(jnp.max(jnp.abs(w2)))
+        np.testing.assert_allclose(np.asarray(w1), np.asarray(w2), rtol=0, atol=1e-12 * scale)

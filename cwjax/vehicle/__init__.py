@@ -15,10 +15,12 @@ from ._params import SecondarySuspension as SecondarySuspension
 from ._params import Vehicle as Vehicle
 from ._params import WheelRail as WheelRail
 from ._presets import TRACK_DAMPING as TRACK_DAMPING
+from ._presets import TRACK_STIFFNESS as TRACK_STIFFNESS
 from ._presets import class365_like as class365_like
 from ._presets import default_wheel_rail as default_wheel_rail
 from ._presets import manchester_vehicle1 as manchester_vehicle1
 from ._presets import with_track_contact_damping as with_track_contact_damping
+from ._presets import with_track_stiffness as with_track_stiffness
 from ._quasistatic import ThreeMassModel as ThreeMassModel
 from ._quasistatic import curve_specific_forces as curve_specific_forces
 from ._quasistatic import quasi_static_response as quasi_static_response
@@ -43,4 +45,8 @@ __all__ = [
     "manchester_vehicle1",
     "quasi_static_response",
     "vector_field",
+    "with_track_contact_damping",
+    "with_track_stiffness",
+    "TRACK_DAMPING",
+    "TRACK_STIFFNESS",
 ]

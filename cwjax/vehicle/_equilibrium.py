@@ -44,11 +44,15 @@ for _w in range(1, 5):
 
 
 def initial_guess(vehicle):
-    """All bodies lowered by the Hertz approach of the nominal wheel load [m] (31,)."""
+    """All bodies lowered by the normal approach of the nominal wheel load [m] (31,): the
+    Hertz approach, plus the track deflection where the track is compliant."""
     c, gamma = nominal_contact(vehicle.wheel_rail.table)
     cg = jnp.cos(gamma)
     q0 = vehicle.static_wheel_load()
-    approach = (q0 / (c * cg)) ** (2.0 / 3.0) / cg
+    approach = (q0 / (c * cg)) ** (2.0 / 3.0) / cg  # Hertz, vertical
+    kt = vehicle.wheel_rail.track_stiffness
+    if kt is not None:
+        approach = approach + q0 / kt  # rail deflection of a compliant track
     q = jnp.zeros(N_DOF)
     return q.at[jnp.asarray(_Z_INDICES)].set(-approach)
 

@@ -130,6 +130,10 @@ class SecondarySuspension(eqx.Module):
         check_range("secondary.height", self.height, "m", low=0.0, high=5.0)
 
 
+def _optional_array(x):
+    return None if x is None else jnp.asarray(x)
+
+
 class WheelRail(eqx.Module):
     """Wheel–rail interface: contact geometry table, friction, creep model.
 
@@ -142,12 +146,17 @@ class WheelRail(eqx.Module):
       (`cwjax.contact.PolachCreep` by default in the presets).
     - `contact_damping` [s/m]: Hunt–Crossley coefficient α of the normal contact
       (`N (1 + α δ̇)`, δ̇ the approach rate); 0 = purely elastic.
+    - `track_stiffness` [N/m] or `None`: stiffness of the track under each wheel, in series
+      with the Hertz contact along the contact normal (`cwjax.vehicle._wheelrail`,
+      docs/vehicle.md, "Track compliance"); `None` = rigid track (the reference
+      formulation: Hertz contact alone).
     """
 
     table: Any
     friction: Any = eqx.field(converter=jnp.asarray)
     creep: Any
     contact_damping: Any = eqx.field(converter=jnp.asarray, default=0.0)
+    track_stiffness: Any = eqx.field(converter=_optional_array, default=None)
 
     def __check_init__(self):
         if not is_concrete(self.friction):
@@ -156,6 +165,14 @@ class WheelRail(eqx.Module):
             "wheel_rail.friction", self.friction, "-", low=0.0, high=1.0, low_inclusive=False
         )
         check_nonnegative("wheel_rail.contact_damping", self.contact_damping, "s/m")
+        if self.track_stiffness is not None and is_concrete(self.track_stiffness):
+            check_range(
+                "wheel_rail.track_stiffness",
+                self.track_stiffness,
+                "N/m",
+                low=1e6,
+                high=1e11,
+            )
 
 
 class Vehicle(eqx.Module):

@@ -25,7 +25,9 @@ __all__ = [
     "class365_like",
     "default_wheel_rail",
     "TRACK_DAMPING",
+    "TRACK_STIFFNESS",
     "with_track_contact_damping",
+    "with_track_stiffness",
 ]
 
 _KN = 1e3
@@ -38,6 +40,12 @@ _KN = 1e3
 #: ballast, plus the contact's own — enters through the Hunt–Crossley contact damping
 #: instead (`with_track_contact_damping`, docs/vehicle.md).
 TRACK_DAMPING = 55.0 * _KN
+#: Equivalent vertical track stiffness per wheel [N/m]: the `K_t` of the same P2-force
+#: formula and track (Jenkins et al. 1974; 62 MN/m for CWR 113A rail on concrete sleepers,
+#: quoted with C_t = 55 kN s/m and an equivalent track mass of 245 kg; not re-verified
+#: against GM/TT0088). Used by `with_track_stiffness` (opt-in; the presets keep the rigid
+#: track of the reference formulation).
+TRACK_STIFFNESS = 62.0e6
 # Manchester vehicle 1 lateral bump stop (symmetric): clearance 25 mm, then the table.
 _BUMP_DEFLECTION_MM = (25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0, 65.0)
 _BUMP_FORCE_N = (0.0, 600.0, 1760.0, 3730.0, 6870.0, 11580.0, 17170.0, 29200.0, 230000.0)
@@ -81,6 +89,28 @@ def with_track_contact_damping(vehicle: Vehicle, track_damping=TRACK_DAMPING) ->
     return eqx.tree_at(
         lambda v: v.wheel_rail.contact_damping, vehicle, jnp.asarray(track_damping / q0)
     )
+
+
+def with_track_stiffness(vehicle: Vehicle, track_stiffness=TRACK_STIFFNESS) -> Vehicle:
+    """`vehicle` running on a vertically compliant track: a linear track spring `k_t`
+    [N/m] per wheel (default `TRACK_STIFFNESS`, the P2-formula value) in series with the
+    Hertz contact; `None` restores the rigid track (the reference formulation).
+
+    The rail under each wheel sinks by `w`, `k_t w` = the wheel's vertical contact force
+    (`cwjax.vehicle._wheelrail.rail_deflection`), so the statics are unchanged but the
+    wheelset bounce and roll modes on the contact fall from 160–196 Hz (rigid track, a
+    ≈ 1.2e3 s⁻¹ eigenvalue that limits every explicit step) to ≈ 45 Hz, and an explicit
+    solver takes 3–4.5× fewer steps (docs/performance.md, "Track compliance"). The track
+    is massless: no P1/P2 track resonance, no lateral track flexibility. The Hunt–Crossley
+    contact damping then acts on the approach rate of the whole series pair (≈ the track
+    deflection rate), as the P2 model's track damper in parallel with its spring.
+    """
+    value = None if track_stiffness is None else jnp.asarray(track_stiffness, dtype=float)
+    new = eqx.tree_at(
+        lambda v: v.wheel_rail.track_stiffness, vehicle, value, is_leaf=lambda x: x is None
+    )
+    new.wheel_rail.__check_init__()
+    return new
 
 
 def manchester_vehicle1(*, wheel_rail=None, car_cg_height=1.8) -> Vehicle:

@@ -50,7 +50,7 @@ import jax.numpy as jnp
 from .._math import safe_sqrt, smooth_relu
 from ._kinematics import CROSS, GAUGE, KAPPA, LATERAL, VERTICAL
 
-__all__ = ["WheelForces", "wheel_rail_forces", "nominal_contact"]
+__all__ = ["WheelForces", "wheel_rail_forces", "nominal_contact", "rail_deflection"]
 
 _SIDE = jnp.array([1.0, -1.0])
 # m: rounding of max(δ, 0) (static approach ≈ 1e-4 m; the force at δ = 0 is K (w ln 2)^1.5,
@@ -70,6 +70,57 @@ class WheelForces(NamedTuple):
     normal: jnp.ndarray  # (4, 2, 2) [N] normal contact forces per wheel and zone
     contact_angle: jnp.ndarray  # (4, 2, 2) [rad] per wheel and zone
     contact_y: jnp.ndarray  # (4, 2, 2) [m] contact lateral position from the wheelset centre
+
+
+_ZONE_ITERATIONS = 6  # Newton steps of the single-zone start (cubic in √p)
+_RAIL_ITERATIONS = 3  # Newton steps on the rail deflection with both zones
+
+
+def _single_zone_deflection(delta, k_v, k_t):
+    """Rail deflection [m] under one zone alone: `k_t w = k_v (δ − w)^{3/2}`, w ∈ [0, δ].
+
+    With `p = δ − w = s²`: `c s³ + s² = δ`, `c = k_v / k_t` (convex, increasing in s > 0);
+    Newton from `min(√δ, ∛(δ/c))`, an upper bound (each term alone ≤ δ), converges
+    monotonically. The start carries no derivative (its cube root is singular at δ = 0).
+    """
+    d = jnp.maximum(delta, 0.0)
+    c = k_v / k_t
+    s = jax.lax.stop_gradient(jnp.minimum(jnp.sqrt(d), jnp.cbrt(d / c)))
+    for _ in range(_ZONE_ITERATIONS):
+        f = (c * s + 1.0) * s * s - d
+        df = (3.0 * c * s + 2.0) * s
+        s = s - f / jnp.where(df > 0, df, 1.0)
+    return d - s * s
+
+
+def rail_deflection(delta, k_v, track_stiffness, width=_PENETRATION_WIDTH):
+    """Vertical rail deflection `w` [m] under each wheel of a compliant track.
+
+    The rail of a wheel sinks by `w` on a linear vertical track spring `k_t`
+    (`track_stiffness` [N/m] per wheel), carrying the vertical components of the Hertz
+    forces of both zones of that wheel: `k_t w = Σ_k k_v,k p_k^{3/2}`, `p_k =
+    relu_w(δ_k − w)` the zones' vertical penetrations after the rail has moved (`δ_k` the
+    rigid-track penetrations, `k_v,k = C_h cos^{5/2} γ_k`). The residual is increasing and
+    concave in `w`, so Newton's method from any lower bound rises monotonically to the
+    root; the start is the larger of the two single-zone solutions (each a lower bound).
+    Both zones see the same rail, so the wheel-rail geometry relative to the rail is
+    unchanged by the deflection (a flange does not touch earlier because the rail sank).
+
+    **Arguments**: `delta`, `k_v` (..., 2) per zone [m], [N/m^1.5]; `track_stiffness`
+    scalar [N/m]. **Returns** `w` (...,) [m] ≥ 0.
+    Source: the series Hertz spring + vertical track spring of the P2-force model (Jenkins
+    et al. 1974) and of vehicle–track models (Knothe & Grassie 1993, VSD 22(3–4)).
+    """
+    k_t = track_stiffness
+    w = jnp.max(_single_zone_deflection(delta, k_v, k_t), axis=-1)
+    for _ in range(_RAIL_ITERATIONS):
+        x = (delta - w[..., None]) / width
+        pen = width * jax.nn.softplus(x)
+        root = safe_sqrt(pen)
+        r = k_t * w - jnp.sum(k_v * pen * root, -1)
+        dr = k_t + 1.5 * jnp.sum(k_v * root * jax.nn.sigmoid(x), -1)
+        w = w - r / dr
+    return w
 
 
 def nominal_contact(table):
@@ -119,8 +170,11 @@ def wheel_rail_forces(vehicle, speed, ws, ws_rate, geo, dgeo):
     cos_g = jnp.cos(gamma)
     sin_g = jnp.sin(gamma)
     delta = (z_r - z)[:, None, None] - zv.gap
-    pen = smooth_relu(delta, _PENETRATION_WIDTH)
     k_v = zv.hertz_stiffness * cos_g**2.5
+    if wr.track_stiffness is not None:
+        # compliant track: the rail under each wheel sinks by w (both zones see it)
+        delta = delta - rail_deflection(delta, k_v, wr.track_stiffness)[..., None]
+    pen = smooth_relu(delta, _PENETRATION_WIDTH)
     f_v = k_v * pen * safe_sqrt(pen)  # vertical component of the normal force
 
     # Rates: rails move with the geometry derivatives along the track.
