@@ -54,6 +54,16 @@ def _timed(fn):
     return out, time.perf_counter() - t0
 
 
+def _steady(fn, forces, speeds):
+    """Minimum wall time over repeated calls with fresh inputs (same shapes, so no
+    compile): the VM's run-to-run noise is ±30 %, the minimum is the reproducible figure."""
+    best, out = float("inf"), None
+    for f, v in zip(forces, speeds, strict=True):
+        out, t = _timed(lambda f=f, v=v: fn(f, v))
+        best = min(best, t)
+    return out, best
+
+
 def _loads(force, duration, dt=0.02):
     t = np.arange(int(np.ceil(duration / dt)) + 1) * dt
     f = jnp.asarray(force, dtype=float) * jnp.ones(t.shape)
@@ -87,10 +97,12 @@ def main():
 
     run = lambda f, v=V: cw.simulate(veh, track, v, _loads(f, duration), config=config)  # noqa: E731
     traj, t_first = _timed(lambda: run(15e3))
-    traj, t_run = _timed(lambda: run(15.5e3, V - 0.01))
+    repeats = (15.5e3, 15.25e3, 15.1e3), (V - 0.01, V - 0.02, V - 0.005)
+    traj, t_run = _steady(run, *repeats)
     steps = int(traj.num_steps)
     print(
-        f"single run: first call (compile + run) {t_first:.1f} s, steady state {t_run:.2f} s, "
+        f"single run: first call (compile + run) {t_first:.1f} s, steady state (min of 3) "
+        f"{t_run:.2f} s, "
         f"{steps} steps ({int(traj.num_rejected_steps)} rejected), ok={bool(traj.ok)}, "
         f"peak ΔQ/Q {float(jnp.max(traj.unloading_ratio)):.3f}"
     )
@@ -99,7 +111,7 @@ def main():
     soft = cw.vehicle.with_track_stiffness(veh)
     run_soft = lambda f, v=V: cw.simulate(soft, track, v, _loads(f, duration), config=config)  # noqa: E731
     _, t_soft_first = _timed(lambda: run_soft(15e3))
-    tsoft, t_soft = _timed(lambda: run_soft(15.5e3, V - 0.01))
+    tsoft, t_soft = _steady(run_soft, *repeats)
     peaks = {}
     for name, tj in (("reference", traj), ("compliant", tsoft)):
         d = tj.distance
@@ -110,7 +122,7 @@ def main():
     model_ratio = t_run / t_soft
     print(
         f"compliant track (k_t = {cw.vehicle.TRACK_STIFFNESS:.3g} N/m per wheel): first call "
-        f"{t_soft_first:.1f} s, steady {t_soft:.2f} s, {int(tsoft.num_steps)} steps "
+        f"{t_soft_first:.1f} s, steady (min of 3) {t_soft:.2f} s, {int(tsoft.num_steps)} steps "
         f"({int(tsoft.num_rejected_steps)} rejected), ok={bool(tsoft.ok)}; reference "
         f"{t_run:.2f} s: speedup {model_ratio:.2f}x; exact 2 m peaks (ΔQ/Q, Y/Q) reference "
         f"{peaks['reference'][0]:.4f}, {peaks['reference'][1]:.4f}, compliant "

@@ -110,9 +110,9 @@ def study_dataset(result: PaperResult) -> xr.Dataset:
 
     data_vars = {
         "unloading_ratio": var(
-            wheel_dims, m.unloading, "1", "wheel unloading dQ/Q, 2 m sliding mean"
+            wheel_dims, m.unloading, "1", "wheel unloading dQ/Q, exact 2 m moving average"
         ),
-        "flange_climb_ratio": var(wheel_dims, m.flange_climb, "1", "Y/Q, 2 m sliding mean"),
+        "flange_climb_ratio": var(wheel_dims, m.flange_climb, "1", "Y/Q, exact 2 m moving average"),
         "vertical_wheel_force": var(wheel_dims, m.Q, "N", "vertical wheel force Q"),
         "lateral_wheel_force": var(wheel_dims, m.Y, "N", "lateral wheel force Y (to field side)"),
         "static_wheel_load": var(("case", "wheel"), m.Q0, "N", "static wheel load Q0"),

@@ -373,8 +373,9 @@ def report_markdown(result: PaperResult, layout_text: str, figures=()) -> str:
         "",
         f"Layout: {layout_text}.",
         "",
-        "Derailment quantities: ΔQ/Q = (Q0 − Q)/Q0 and Y/Q of all 8 wheels after a 2 m sliding "
-        "mean in distance; full unloading = longest distance with ΔQ/Q ≥ 1. Limits: ΔQ/Q = 1 "
+        "Derailment quantities: ΔQ/Q = (Q0 − Q)/Q0 and Y/Q of all 8 wheels after a 2 m moving "
+        "average in distance (exact: from the running integrals of Q and Y/Q integrated with "
+        "the vehicle state); full unloading = longest distance with ΔQ/Q ≥ 1. Limits: ΔQ/Q = 1 "
         "(roll-over starts), Y/Q = 1.2 (GM/RT2141).",
         "",
         f"Failures: {failures_text(result)}.",
