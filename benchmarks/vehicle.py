@@ -56,7 +56,7 @@ def _timed(fn):
 
 def _steady(fn, forces, speeds):
     """Minimum wall time over repeated calls with fresh inputs (same shapes, so no
-    compile): the VM's run-to-run noise is ±30 %, the minimum is the reproducible figure."""
+    compile): the VM's run-to-run noise is up to 2×, the minimum is the reproducible figure."""
     best, out = float("inf"), None
     for f, v in zip(forces, speeds, strict=True):
         out, t = _timed(lambda f=f, v=v: fn(f, v))

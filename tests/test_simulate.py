@@ -74,6 +74,25 @@ def test_short_run_static_start_and_wind_response(vehicle, windy):
     assert 0.5 * rigid < np.mean(right) < 1.5 * rigid
 
 
+def test_running_integrals_are_the_integrals_of_the_wheel_loads(windy):
+    """`cumulative_Q` and `cumulative_flange_climb` (integrated with the state) grow between
+    samples by the integral of the sampled Q and Y/Q: on this run without twist the loads
+    are smooth on 0.5 m, so the trapezoid rule of the samples agrees to ≪ 1e-3 Q0 per metre."""
+    plus, _ = windy
+    d = np.asarray(plus.distance)
+    ds = np.diff(d)[:, None]
+    q = np.asarray(plus.Q)
+    yq = np.asarray(plus.flange_climb_ratio)
+    q0 = float(plus.Q0[0])
+    np.testing.assert_allclose(np.asarray(plus.cumulative_Q)[0], 0.0, atol=1e-9)
+    grow_q = np.diff(np.asarray(plus.cumulative_Q), axis=0)
+    grow_y = np.diff(np.asarray(plus.cumulative_flange_climb), axis=0)
+    trap_q = 0.5 * ds * (q[1:] + q[:-1])
+    trap_y = 0.5 * ds * (yq[1:] + yq[:-1])
+    np.testing.assert_allclose(grow_q / 0.5, trap_q / 0.5, rtol=0, atol=1e-3 * q0)
+    np.testing.assert_allclose(grow_y / 0.5, trap_y / 0.5, rtol=0, atol=1e-3)
+
+
 def test_mirrored_wind_mirrors_response(windy):
     plus, minus = windy
     qm = np.asarray(minus.Q).reshape(-1, 4, 2)[:, :, ::-1]  # swap left/right

@@ -339,21 +339,38 @@ def test_rail_deflection_solves_the_series_balance():
     rng = np.random.default_rng(0)
     delta = np.stack([rng.uniform(-1e-4, 3e-3, 40), rng.uniform(-2e-3, 2e-3, 40)], -1)
     kv = np.stack([rng.uniform(5e10, 2e11, 40), rng.uniform(1e9, 1e11, 40)], -1)
+    # two-point contact with equal shares (the slowest case for the Newton iteration)
+    share = rng.uniform(1e-5, 3e-3, 10)
+    delta = np.concatenate([delta, np.stack([share, share], -1)])
+    kv = np.concatenate([kv, np.full((10, 2), 1.2e11)])
+    n = delta.shape[0]
     w = np.asarray(rail_deflection(jnp.asarray(delta), jnp.asarray(kv), kt))
 
     def balance(x, d, k):
         p = W * np.logaddexp(0.0, (d - x) / W)
         return kt * x - np.sum(k * p**1.5)
 
-    ref = [brentq(balance, -1e-3, 1e-2, args=(delta[i], kv[i]), xtol=1e-18) for i in range(40)]
+    ref = [brentq(balance, -1e-3, 1e-2, args=(delta[i], kv[i]), xtol=1e-18) for i in range(n)]
     np.testing.assert_allclose(w, ref, rtol=1e-9, atol=1e-14)
-    grad = jax.vmap(jax.grad(lambda d, k: rail_deflection(d, k, kt)))(delta, kv)
-    h = 1e-9
-    fd = (
-        np.asarray(rail_deflection(jnp.asarray(delta + [h, 0.0]), jnp.asarray(kv), kt))
-        - np.asarray(rail_deflection(jnp.asarray(delta - [h, 0.0]), jnp.asarray(kv), kt))
-    ) / (2 * h)
-    np.testing.assert_allclose(np.asarray(grad)[:, 0], fd, rtol=1e-5, atol=1e-9)
+    g_d, g_k = jax.vmap(jax.grad(lambda d, k: rail_deflection(d, k, kt), argnums=(0, 1)))(
+        jnp.asarray(delta), jnp.asarray(kv)
+    )
+
+    def central(index, step, of_k):
+        e = np.zeros(2)
+        e[index] = step
+        dd, kk = (delta, kv + e) if of_k else (delta + e, kv)
+        dm, km = (delta, kv - e) if of_k else (delta - e, kv)
+        up = np.asarray(rail_deflection(jnp.asarray(dd), jnp.asarray(kk), kt))
+        down = np.asarray(rail_deflection(jnp.asarray(dm), jnp.asarray(km), kt))
+        return (up - down) / (2 * step)
+
+    for z in (0, 1):
+        np.testing.assert_allclose(np.asarray(g_d)[:, z], central(z, 1e-9, False), atol=1e-6)
+        scale = np.max(np.abs(np.asarray(g_k)[:, z])) + 1e-30
+        np.testing.assert_allclose(
+            np.asarray(g_k)[:, z], central(z, 1e6, True), rtol=1e-4, atol=1e-5 * scale
+        )
 
 
 def test_compliant_track_keeps_the_statics_and_softens_the_wheelset_modes(vehicle, solve_eq):
@@ -365,6 +382,9 @@ def test_compliant_track_keeps_the_statics_and_softens_the_wheelset_modes(vehicl
     100 mph). Only the compliant Jacobian is compiled here (suite time)."""
     stiff = cw.vehicle.with_track_stiffness(vehicle)
     assert float(stiff.wheel_rail.track_stiffness) == cw.vehicle.TRACK_STIFFNESS
+    back = cw.vehicle.with_track_stiffness(stiff, None)  # the rigid reference again
+    assert back.wheel_rail.track_stiffness is None
+    assert jax.tree_util.tree_structure(back) == jax.tree_util.tree_structure(vehicle)
     track = cw.track.straight(100.0)
     out = {}
     for name, veh in (("rigid", vehicle), ("compliant", stiff)):

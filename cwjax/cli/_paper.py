@@ -37,7 +37,8 @@ def register(subparsers) -> None:
         default=None,
         help=(
             "vertical track stiffness per wheel [MN/m] in series with the contact "
-            "(62 = the P2-formula value; 3-5x fewer solver steps, docs/performance.md); "
+            "(62 = the P2-formula value; 2-4.5x fewer solver steps, a different model: "
+            "docs/performance.md); "
             "default: rigid track (the reference formulation)"
         ),
     )

@@ -146,6 +146,9 @@ def window_mean(cumulative, distance, window=2.0):
     n = c.shape[0]
 
     def at(u):
+        # window ends within 1e-9 samples of a sample are that sample (a grid spacing with
+        # rounding must not make a failed run's NaN tail leak in through tau ≈ 1e-10)
+        u = jnp.where(jnp.abs(u - jnp.round(u)) < 1e-9, jnp.round(u), u)
         i = jnp.clip(jnp.floor(u), 0, n - 2).astype(jnp.int32)
         tau = (u - i).reshape((-1,) + (1,) * (c.ndim - 1))
         # at a sample (tau = 0) the next one is not read: a failed run's NaN tail stays out

@@ -1,11 +1,12 @@
 """`simulate`: one run of the vehicle over a track at constant speed, solved with diffrax.
 
 The run starts from the Newton equilibrium of the vehicle at the start position (no drop
-test), integrates the 62-state ODE of `cwjax.vehicle` with `throw=False`, samples the state
-on a uniform distance grid and evaluates the wheel forces there. One compiled function
-serves every call with the same shapes and configuration; `jax.vmap` over any array leaf
-(speed, a stiffness, a twist amplitude, the loads) gives a whole sweep in one call, and
-`jax.grad`/`jax.jacfwd` differentiate it (diffrax adjoints, see `SimulationConfig`).
+test), integrates the 62-state ODE of `cwjax.vehicle` (plus 16 running integrals of the
+wheel loads) with `throw=False`, samples the state on a uniform distance grid and
+evaluates the wheel forces there. One compiled function serves every call with the same
+shapes and configuration; `jax.vmap` over any array leaf (speed, a stiffness, a twist
+amplitude, the loads) gives a whole sweep in one call, and `jax.grad`/`jax.jacfwd`
+differentiate it (diffrax adjoints, see `SimulationConfig`).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .._checks import check_positive, check_range, is_concrete
+from .._math import safe_sqrt
 from ..metrics import flange_climb_ratio as _flange_climb_ratio
 from ..vehicle._dynamics import RunInputs, evaluate
 from ..vehicle._equilibrium import equilibrium
@@ -169,6 +171,14 @@ def _augmented_field(t, y, inputs: RunInputs):
     return jnp.concatenate([v, ev.acceleration, rates])
 
 
+def _dynamic_state_norm(scaled_error):
+    """RMS of the scaled error over the 62 vehicle states only: the 16 running integrals are
+    quadratures that feed nothing back (they grow to ≈ 1e8 N m over a run, so under
+    `rtol·|y|` they would only dilute the norm); the steps are those of the vehicle ODE."""
+    e = scaled_error[: 2 * N_DOF]
+    return safe_sqrt(jnp.mean(e * e))
+
+
 @eqx.filter_jit
 def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int):
     veh = inputs.vehicle
@@ -190,7 +200,11 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
         dt0 = config.constant_step
     else:
         controller = diffrax.PIDController(
-            rtol=config.rtol, atol=config.atol, pcoeff=config.pcoeff, icoeff=config.icoeff
+            rtol=config.rtol,
+            atol=config.atol,
+            pcoeff=config.pcoeff,
+            icoeff=config.icoeff,
+            norm=_dynamic_state_norm,
         )
         dt0 = config.dt0
     with _input_checks_without_callbacks():

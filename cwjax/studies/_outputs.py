@@ -173,6 +173,7 @@ def study_dataset(result: PaperResult) -> xr.Dataset:
         "run_start_m": result.timing.start,
         "run_end_m": result.timing.end,
         "failures": len(result.failures),
+        "track_model": result.track_model,
         **result.options.layout.attrs(),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)

@@ -102,7 +102,8 @@ class PaperResult:
     `side_force`, `roll_moment` (runs, n) [N, N m] aerodynamic loads at the body-centre
     distance grid; `failures` list of dicts (`run`, `label`, `case`, `distance_reached` [m],
     `reason`); `timings` dict [s] (`fields`, `loads`, `compile_and_solve` per batch, `total`);
-    `timing` the `RunTiming` (start, end, grids).
+    `timing` the `RunTiming` (start, end, grids); `track_model` text: rigid or compliant
+    track (`vehicle.wheel_rail.track_stiffness`), echoed in report.md and paper.nc.
     """
 
     options: PaperOptions
@@ -113,10 +114,18 @@ class PaperResult:
     failures: list
     timings: dict
     timing: object
+    track_model: str = "rigid track (Hertz contact alone)"
 
     @property
     def distance(self) -> np.ndarray:
         return np.asarray(self.metrics.distance[0])
+
+
+def _track_model(vehicle) -> str:
+    kt = vehicle.wheel_rail.track_stiffness
+    if kt is None:
+        return "rigid track (Hertz contact alone)"
+    return f"compliant track, {float(kt) / 1e6:g} MN/m per wheel in series with the contact"
 
 
 class _Heartbeat:
@@ -307,6 +316,7 @@ def paper_study(
                 failures=list(failures),
                 timings=dict(timings),
                 timing=timing,
+                track_model=_track_model(vehicle),
             )
             if on_seed is not None:
                 on_seed(result)

@@ -373,6 +373,8 @@ def report_markdown(result: PaperResult, layout_text: str, figures=()) -> str:
         "",
         f"Layout: {layout_text}.",
         "",
+        f"Track under the vehicle: {result.track_model}.",
+        "",
         "Derailment quantities: ΔQ/Q = (Q0 − Q)/Q0 and Y/Q of all 8 wheels after a 2 m moving "
         "average in distance (exact: from the running integrals of Q and Y/Q integrated with "
         "the vehicle state); full unloading = longest distance with ΔQ/Q ≥ 1. Limits: ΔQ/Q = 1 "

@@ -32,7 +32,8 @@ __all__ = ["SweepSettings", "RunMetrics", "sweep", "run_one", "settings_for"]
 
 class SweepSettings(eqx.Module):
     """Static settings of a sweep: the solver config (with explicit `start`, `end`,
-    `max_steps`, since inside `vmap` nothing is concrete) and the sliding-mean `window` [m]."""
+    `max_steps`, since inside `vmap` nothing is concrete) and the moving-average `window`
+    [m]."""
 
     config: SimulationConfig = eqx.field(static=True)
     window: float = eqx.field(static=True, default=2.0)
@@ -58,8 +59,8 @@ class RunMetrics(eqx.Module):
     **Fields** (n distance samples, 8 wheels: ws1 L, ws1 R, …, ws4 R)
     - `distance` (n,) [m] body-centre position; `wheel_offset` (8,) [m] wheel position
       relative to it.
-    - `unloading` (n, 8) [-] ΔQ/Q after the sliding mean; `flange_climb` (n, 8) [-] Y/Q
-      after the sliding mean; `Q` (n, 8) [N], `Y` (n, 8) [N] raw wheel forces; `Q0` (8,) [N].
+    - `unloading` (n, 8) [-] ΔQ/Q after the exact moving average; `flange_climb` (n, 8)
+      [-] Y/Q after it; `Q` (n, 8) [N], `Y` (n, 8) [N] raw wheel forces; `Q0` (8,) [N].
     - `car_roll` (n,) [rad]; `car_lateral_acceleration` (n,) [m/s²].
     - `peak_unloading` [-], `peak_unloading_wheel` (0-based index), `peak_unloading_at` [m]
       (wheel track position); `full_unloading_length` [m] (longest run with ΔQ/Q ≥ 1, over
@@ -106,19 +107,16 @@ def derailment_metrics(traj, window: float) -> RunMetrics:
     """`RunMetrics` from a single-run `Trajectory` (pure JAX; see the module docstring)."""
     d = traj.distance
     valid = jnp.all(jnp.isfinite(traj.Q), axis=-1) & jnp.all(jnp.isfinite(traj.Y), axis=-1)
-    raw_dq = jnp.where(valid[:, None], traj.unloading_ratio, 0.0)
-    raw_yq = jnp.where(valid[:, None], traj.flange_climb_ratio, 0.0)
     # exact moving averages from the running integrals of the solve (no aliasing of the
     # wheelset modes by the output samples; docs/performance.md, "Exact moving averages")
     q0 = traj.Q0[None, :]
     dq = (q0 - metrics.window_mean(traj.cumulative_Q, d, window)) / q0
     yq = metrics.window_mean(traj.cumulative_flange_climb, d, window)
-    dq = jnp.where(valid[:, None], dq, 0.0)
-    yq = jnp.where(valid[:, None], yq, 0.0)
-    del raw_dq, raw_yq
     # a sample whose window reaches past a failure is not trusted either
     reach = d <= traj.distance_reached - 0.5 * window
     valid = valid & (reach | traj.ok)
+    dq = jnp.where(valid[:, None], dq, 0.0)
+    yq = jnp.where(valid[:, None], yq, 0.0)
     offsets = jnp.repeat(traj.wheelset_offset, 2)
     p_dq, i_dq, w_dq = _argmax2(dq, valid)
     p_yq, i_yq, w_yq = _argmax2(yq, valid)

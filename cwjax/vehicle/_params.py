@@ -146,8 +146,8 @@ class WheelRail(eqx.Module):
       (`cwjax.contact.PolachCreep` by default in the presets).
     - `contact_damping` [s/m]: Hunt–Crossley coefficient α of the normal contact
       (`N (1 + α δ̇)`, δ̇ the approach rate); 0 = purely elastic.
-    - `track_stiffness` [N/m] or `None`: stiffness of the track under each wheel, in series
-      with the Hertz contact along the contact normal (`cwjax.vehicle._wheelrail`,
+    - `track_stiffness` [N/m] or `None`: vertical stiffness of the track under each wheel,
+      in series with the Hertz contact (`cwjax.vehicle._wheelrail.rail_deflection`,
       docs/vehicle.md, "Track compliance"); `None` = rigid track (the reference
       formulation: Hertz contact alone).
     """

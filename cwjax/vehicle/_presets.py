@@ -97,10 +97,13 @@ def with_track_stiffness(vehicle: Vehicle, track_stiffness=TRACK_STIFFNESS) -> V
     Hertz contact; `None` restores the rigid track (the reference formulation).
 
     The rail under each wheel sinks by `w`, `k_t w` = the wheel's vertical contact force
-    (`cwjax.vehicle._wheelrail.rail_deflection`), so the statics are unchanged but the
+    (`cwjax.vehicle._wheelrail.rail_deflection`), so the statics on level track are
+    unchanged but the
     wheelset bounce and roll modes on the contact fall from 160–196 Hz (rigid track, a
-    ≈ 1.2e3 s⁻¹ eigenvalue that limits every explicit step) to ≈ 45 Hz, and an explicit
-    solver takes 3–4.5× fewer steps (docs/performance.md, "Track compliance"). The track
+    ≈ 1.2e3 s⁻¹ eigenvalue that limits every explicit step) to 41–45 Hz, and an explicit
+    solver takes 2.0–4.5× fewer steps (3.3× over the paper matrix; docs/performance.md,
+    "Track compliance"). A different model, not an approximation of the rigid one: the
+    twist peaks move (up to 0.1 in paper case A). The track
     is massless: no P1/P2 track resonance, no lateral track flexibility. The Hunt–Crossley
     contact damping then acts on the approach rate of the whole series pair (≈ the track
     deflection rate), as the P2 model's track damper in parallel with its spring.

@@ -73,7 +73,7 @@ class WheelForces(NamedTuple):
 
 
 _ZONE_ITERATIONS = 6  # Newton steps of the single-zone start (cubic in √p)
-_RAIL_ITERATIONS = 3  # Newton steps on the rail deflection with both zones
+_RAIL_ITERATIONS = 4  # Newton steps on the rail deflection with both zones
 
 
 def _single_zone_deflection(delta, k_v, k_t):
@@ -84,7 +84,7 @@ def _single_zone_deflection(delta, k_v, k_t):
     monotonically. The start carries no derivative (its cube root is singular at δ = 0).
     """
     d = jnp.maximum(delta, 0.0)
-    c = k_v / k_t
+    c = jnp.maximum(k_v, 1.0) / k_t  # a (never seen) spline undershoot k_v ≤ 0 stays finite
     s = jax.lax.stop_gradient(jnp.minimum(jnp.sqrt(d), jnp.cbrt(d / c)))
     for _ in range(_ZONE_ITERATIONS):
         f = (c * s + 1.0) * s * s - d
