@@ -151,6 +151,9 @@ def _input_checks_without_callbacks():
         errors.EQX_ON_ERROR = "raise"
 
 
+_N_INTEGRALS = 16  # ∫ Q ds and ∫ Y/Q ds of the 8 wheels, after the 62 vehicle states
+
+
 def _augmented_field(t, y, inputs: RunInputs):
     """The vehicle ODE (`vector_field`, first 62 entries) plus the rates of the running
     distance integrals `∫ Q ds` [N m] and `∫ Y/Q ds` [m] of the 8 wheels (`V Q`, `V Y/Q`).
@@ -193,7 +196,7 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
 
     q_init, eq_res = equilibrium(inputs, iterations=config.equilibrium_iterations)
     # state [q, v] plus the running distance integrals of Q and Y/Q (_augmented_field)
-    y0 = jnp.concatenate([q_init, jnp.zeros(N_DOF + 16)])
+    y0 = jnp.concatenate([q_init, jnp.zeros(N_DOF + _N_INTEGRALS)])
 
     if config.constant_step is not None:
         controller = diffrax.ConstantStepSize()

@@ -114,11 +114,11 @@ def rail_deflection(delta, k_v, track_stiffness, width=_PENETRATION_WIDTH):
     k_t = track_stiffness
     w = jnp.max(_single_zone_deflection(delta, k_v, k_t), axis=-1)
     for _ in range(_RAIL_ITERATIONS):
-        x = (delta - w[..., None]) / width
-        pen = width * jax.nn.softplus(x)
+        x = delta - w[..., None]
+        pen = smooth_relu(x, width)
         root = safe_sqrt(pen)
         r = k_t * w - jnp.sum(k_v * pen * root, -1)
-        dr = k_t + 1.5 * jnp.sum(k_v * root * jax.nn.sigmoid(x), -1)
+        dr = k_t + 1.5 * jnp.sum(k_v * root * jax.nn.sigmoid(x / width), -1)
         w = w - r / dr
     return w
 
