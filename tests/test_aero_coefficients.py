@@ -1,6 +1,7 @@
 """Mean force coefficients, the Class 365 preset and quasi-steady loads."""
 
 import csv
+from pathlib import Path
 
 import jax
 import jax.numpy as jnp
@@ -12,24 +13,22 @@ from scipy.optimize import least_squares
 import cwjax as cw
 from cwjax._units import MPH
 
-SHARED_CSV = "../shared/data/paper_side_force_levels.csv"
+SEED_CSV = Path(__file__).resolve().parent / "data" / "paper_side_force_levels.csv"
 
 
 def _seed_levels():
-    """The five seed points: from ../shared when present (it is the source), else the copy."""
-    try:
-        with open(SHARED_CSV) as fh:
-            rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
-        data = np.array(
-            [
-                [float(r["mean_wind_m_s"]), float(r["train_speed_mph"]), float(r["side_force_N"])]
-                for r in rows
-            ]
-        )
-        np.testing.assert_array_equal(data, cw.aero.SEED_SIDE_FORCE_LEVELS)
-        return data
-    except FileNotFoundError:
-        return cw.aero.SEED_SIDE_FORCE_LEVELS
+    """The five seed points read from tests/data (levels read off the paper's Figures 7 and
+    8, docs/method.md §3), checked against the copy built into the package."""
+    with open(SEED_CSV) as fh:
+        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
+    data = np.array(
+        [
+            [float(r["mean_wind_m_s"]), float(r["train_speed_mph"]), float(r["side_force_N"])]
+            for r in rows
+        ]
+    )
+    np.testing.assert_array_equal(data, cw.aero.SEED_SIDE_FORCE_LEVELS)
+    return data
 
 
 def test_seed_side_force_levels_within_3_percent():

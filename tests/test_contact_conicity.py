@@ -7,8 +7,8 @@ import pytest
 
 import cwjax.contact as cc
 
-DATA = Path(__file__).resolve().parent.parent.parent / "shared" / "data" / "en15302"
-# first lateral shift [mm] of each dr_ce_E*.dat (0.1 mm steps), per vehicle_reference.md
+DATA = Path(__file__).resolve().parent / "data" / "en15302"
+# first lateral shift [mm] of each dr_ce_E*.dat (0.1 mm steps), per tests/data/README.md
 START_MM = {
     "E1": -6.8,
     "E2": -6.8,
@@ -23,10 +23,6 @@ START_MM = {
 
 
 def _load(case):
-    if not DATA.is_dir():
-        pytest.fail(
-            f"EN 15302 reference data not found at {DATA} (expected ../shared/data/en15302)"
-        )
     dr = np.loadtxt(DATA / f"dr_ce_{case}.dat") * 1e-3
     y = (START_MM[case] + 0.1 * np.arange(dr.size)) * 1e-3
     ben = np.loadtxt(DATA / f"ben_{case}.dat")

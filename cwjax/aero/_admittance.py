@@ -1,4 +1,4 @@
-"""Aerodynamic admittance and weighting functions (paper-method §3, Eqs. 6–8).
+"""Aerodynamic admittance and weighting functions (docs/method.md §3, Eqs. 6–8).
 
 - Eq. 6, admittance fit: `X² = [(1 − (n̄/n̄′)²)² + (2 ξ n̄/n̄′)²]^(−1/k)`, `n̄ = n L / U`.
 - Eq. 7, general weighting function `h(τ) = a sin(bτ) e^(−cτ)`, transform
@@ -116,7 +116,7 @@ class AdmittanceParameters(eqx.Module):
 
     **Fields**: `side_reference`, `lift_reference` [-] > 0; `reference_yaw` [rad];
     `car_length` L [m] (20), `car_width` W [m] (2.81, Class 365 body width,
-    ../shared/data/vehicle_reference.md); `exponent` p [-].
+    docs/vehicle_reference.md); `exponent` p [-].
     """
 
     side_reference: Float[Array, ""] = eqx.field(converter=jnp.asarray, default=0.38)

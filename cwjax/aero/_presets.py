@@ -7,8 +7,9 @@ import numpy as np
 from ._coefficients import AeroCoefficients, ScaledCurve, TwoRegimeCurve
 
 # Mean side-force levels read off the paper's Figures 7 and 8 (Baker, Bouferrouk, Perez &
-# Iwnicki, c. 2009), copied from ../shared/data/paper_side_force_levels.csv so that an
-# installed cwjax needs no files outside the package. Columns: U [m/s], V [mph], F [N].
+# Iwnicki, c. 2009; docs/method.md §3), built in so that an installed cwjax needs no data
+# files; tests/data/paper_side_force_levels.csv holds the same table with its derivation.
+# Columns: U [m/s], V [mph], F [N].
 SEED_SIDE_FORCE_LEVELS = np.array(
     [
         [10.0, 40.0, 9930.0],
@@ -24,8 +25,8 @@ SEED_SIDE_FORCE_LEVELS = np.array(
 CLASS365_AREA = 10.0
 #: Reference length [m] for the rolling moment (EN 14067-6 convention, see above).
 CLASS365_REFERENCE_LENGTH = 3.0
-#: Car length [m] used by the paper for the reduced frequency (paper-method §3, L = 20 m;
-#: the real driving car is 20.89 m over body, ../shared/data/vehicle_reference.md).
+#: Car length [m] used by the paper for the reduced frequency (docs/method.md §3, L = 20 m;
+#: the real driving car is 20.89 m over body, docs/vehicle_reference.md).
 CLASS365_CAR_LENGTH = 20.0
 #: Side-force slope [1/rad] and knee yaw [rad] of the two-regime curve: least-squares fit
 #: of log(C_S) to the five seed points above (ρ = 1.225 kg/m³, β = atan(U/V),

@@ -6,7 +6,8 @@ values raise a `ValueError` naming the parameter, its value, unit and allowed ra
 Module is built with concrete values (`__check_init__`); under tracing the checks are skipped.
 
 Primary values are **per axlebox**, secondary values **per bogie side** (the convention of
-the Manchester Benchmarks, Iwnicki 1998, see `/work/shared/data/vehicle_reference.md`).
+the Manchester Benchmarks, Iwnicki 1998; the values are tabulated in
+docs/vehicle_reference.md).
 Heights are measured from the rail plane (top of rail) in the loaded, static state.
 """
 

@@ -1,8 +1,8 @@
 """Vehicle presets: Manchester Benchmark Vehicle 1 and a "Class 365-like" leading car.
 
 Values of `manchester_vehicle1()`: S. Iwnicki, "Manchester Benchmarks for Rail Vehicle
-Simulation", *Vehicle System Dynamics* 30(3-4):295–313, 1998, as restated in
-`/work/shared/data/vehicle_reference.md` (primary per axlebox, secondary per bogie side).
+Simulation", *Vehicle System Dynamics* 30(3-4):295–313, 1998, as tabulated in
+docs/vehicle_reference.md (primary per axlebox, secondary per bogie side).
 The car-body CoG height is 1.8 m (some sources quote 2.0 m).
 
 `class365_like()` is **not manufacturer data** (none is public): it is Manchester Vehicle 1
