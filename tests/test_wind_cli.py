@@ -42,5 +42,5 @@ def test_cli_writes_netcdf_and_png(tmp_path):
 def test_cli_bad_input_is_a_clear_error(tmp_path, capsys):
     rc = main(["wind", "--out", str(tmp_path), "--dt-s", "0.1", "--points", "2"])
     assert rc == 2
-    assert "dt = 0.1 s is too coarse" in capsys.readouterr().err
+    assert "--dt-s = 0.1 s is too coarse" in capsys.readouterr().err
     assert not (tmp_path / "wind_field.nc").exists()

@@ -8,10 +8,13 @@ parsed namespace and returning an exit code.
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
+import os
 import sys
 
 from .._version import __version__
+from ._common import HelpFormatter
 
 # Subcommand modules, in the order `--help` lists them.
 COMMANDS: list[str] = [
@@ -35,27 +38,77 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         importlib.import_module(f"cwjax.cli._{name}").register(sub)
+    for p in sub.choices.values():
+        p.formatter_class = HelpFormatter  # `(default: …)` in every subcommand's help
     return parser
+
+
+def _subparser(parser: argparse.ArgumentParser, name: str | None) -> argparse.ArgumentParser:
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction) and name in action.choices:
+            return action.choices[name]
+    return parser
+
+
+def _unknown_flags(parser: argparse.ArgumentParser, extra: list[str]) -> str:
+    """'unrecognized arguments: --x' plus the nearest valid option of that subcommand."""
+    msg = f"unrecognized arguments: {' '.join(extra)}"
+    known = [s for a in parser._actions for s in a.option_strings if s.startswith("--")]
+    for word in extra:
+        if word.startswith("-"):
+            near = difflib.get_close_matches(word.split("=")[0], known, n=1, cutoff=0.75)
+            if near:
+                msg += f" (did you mean {near[0]}?)"
+                break
+    return msg
+
+
+def os_error_text(err: OSError) -> str:
+    """One line for an `OSError`: what failed and on which path."""
+    what = err.strerror or str(err) or type(err).__name__
+    if err.filename is None:
+        return what
+    text = f"{what}: {os.fsdecode(err.filename)!r}"
+    if getattr(err, "filename2", None) is not None:
+        text += f" -> {os.fsdecode(err.filename2)!r}"
+    return text
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:  # argparse would show the top-level usage; show the subcommand's own
+        sub = _subparser(parser, getattr(args, "command", None))
+        sub.error(_unknown_flags(sub, extra))  # exits with code 2
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
     from ..studies._compile_cache import enable_compile_cache
     from ..studies._pool import WorkerError
 
-    enable_compile_cache()  # compile once, ever: $CWJAX_CACHE_DIR (off: CWJAX_CACHE_DIR=off)
+    name = f"cwjax {args.command}"
     try:
+        enable_compile_cache()  # compile once, ever: $CWJAX_CACHE_DIR (off: CWJAX_CACHE_DIR=off)
         return int(args.func(args) or 0)
     except ValueError as err:  # bad input: a clear one-line message, no traceback
-        print(f"cwjax {args.command}: error: {err}", file=sys.stderr)
+        print(f"{name}: error: {_one_line(err)}", file=sys.stderr)
+        return 2
+    except OSError as err:  # a file that cannot be read or written: one line, no traceback
+        print(f"{name}: error: {os_error_text(err)}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print(f"{name}: error: out of memory; try a smaller run", file=sys.stderr)
         return 2
     except WorkerError as err:  # a run failed (in a worker): which one and why, one line
-        print(f"cwjax {args.command}: error: {err}", file=sys.stderr)
+        print(f"{name}: error: {_one_line(err)}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print(f"{name}: interrupted", file=sys.stderr)
+        return 130
+
+
+def _one_line(err: BaseException) -> str:
+    return " ".join(str(err).split()) or type(err).__name__
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ import json
 import math
 from pathlib import Path
 
+from ._common import HelpFormatter, OutputFolder
 from ._workers import add_workers_argument, workers_from
 
 DEFAULT_SPEEDS_KMH = (120.0, 140.0, 160.0, 180.0, 200.0)
@@ -29,13 +30,14 @@ DETAIL_COLUMNS = (
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "cwc",
+        formatter_class=HelpFormatter,
         help="characteristic wind curves: critical wind vs train speed (ΔQ/Q0 = 0.9)",
         description=(
             "Critical mean wind speed [m/s] at which the windward wheels of the worst running "
             "gear reach ΔQ/Q0 = threshold (2 m sliding mean), for the Chinese-hat gust and the "
             "turbulent wind, by the dynamic model (Newton on the wind with autodiff "
             "derivatives, bracket fallback) and the quasi-static three-mass oracle. Writes "
-            "<out>/cwc.csv, cwc_details.csv, cwc_settings.json and cwc.png."
+            "<out>/cwc.csv, cwc_details.csv, cwc_settings.json and cwc.png at the end."
         ),
     )
     p.add_argument(
@@ -46,19 +48,24 @@ def register(subparsers) -> None:
         help="train speeds [km/h] (default 120 140 160 180 200)",
     )
     p.add_argument(
-        "--vehicle", choices=["class365_like", "manchester_vehicle1"], default="class365_like"
+        "--vehicle",
+        choices=["class365_like", "manchester_vehicle1"],
+        default="class365_like",
+        help="vehicle preset",
     )
     p.add_argument(
         "--wind-models",
         nargs="+",
         choices=["chinese_hat", "turbulent"],
         default=["chinese_hat", "turbulent"],
+        help="wind models, one curve each",
     )
     p.add_argument(
         "--methods",
         nargs="+",
         choices=["dynamic", "quasi-static"],
         default=["dynamic", "quasi-static"],
+        help="dynamic model and/or the quasi-static three-mass oracle",
     )
     p.add_argument(
         "--seeds",
@@ -67,7 +74,7 @@ def register(subparsers) -> None:
         default=[0],
         help="turbulence seeds (several: one row each plus their mean)",
     )
-    p.add_argument("--threshold", type=float, default=0.9, help="ΔQ/Q0 limit (default 0.9)")
+    p.add_argument("--threshold", type=float, default=0.9, help="ΔQ/Q0 limit")
     p.add_argument(
         "--averaging",
         choices=["distance", "time"],
@@ -94,17 +101,21 @@ def register(subparsers) -> None:
         default=1.0,
         help="Chinese hat time constant τ [s] (default 1)",
     )
-    p.add_argument("--wind-min-m-s", type=float, default=5.0)
-    p.add_argument("--wind-max-m-s", type=float, default=60.0)
+    p.add_argument(
+        "--wind-min-m-s", type=float, default=5.0, help="low end of the wind search [m/s]"
+    )
+    p.add_argument(
+        "--wind-max-m-s", type=float, default=60.0, help="high end of the wind search [m/s]"
+    )
     p.add_argument(
         "--constant-step-s",
         type=float,
         default=None,
-        help="fixed solver step [s] instead of adaptive Tsit5",
+        help="fixed solver step [s] (default: adaptive Tsit5)",
     )
     p.add_argument("--no-figure", action="store_true", help="skip cwc.png")
     add_workers_argument(p)
-    p.add_argument("--out", default="cwjax-out", help="output folder (default cwjax-out)")
+    p.add_argument("--out", default="cwjax-out", help="output folder")
     p.set_defaults(func=run)
 
 
@@ -168,11 +179,19 @@ def _fmt(row, columns):
 
 
 def run(args: argparse.Namespace) -> int:
+    settings = settings_from_args(args)  # all checks before anything compiles
+    workers = workers_from(args)
+    for seed in args.seeds:
+        if seed < 0:
+            raise ValueError(f"--seeds contains {seed}; allowed: integers ≥ 0")
+    with OutputFolder(args.out) as stage:  # checked before anything compiles
+        return _run(args, settings, workers, stage)
+
+
+def _run(args, settings, workers, stage) -> int:
     import dataclasses
     import time
 
-    settings = settings_from_args(args)  # all checks before anything compiles
-    workers = workers_from(args)
     from .. import vehicle as veh_mod
     from ..studies._cwc import characteristic_wind_curves
 
@@ -201,7 +220,8 @@ def run(args: argparse.Namespace) -> int:
         "criterion": "max over both running gears of the sliding-mean mean ΔQ/Q0 of the "
         "windward wheels (smooth peak, temperature T)",
     }
-    for p in write_outputs(Path(args.out), rows, details, info, figure=not args.no_figure):
+    paths = write_outputs(stage.dir, rows, details, info, figure=not args.no_figure)
+    for p in stage.commit(paths):
         print(f"wrote {p}")
     print(f"cwc: {len(rows)} critical winds in {wall:.0f} s")
     return 0

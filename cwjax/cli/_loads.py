@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
+
+from ._common import HelpFormatter, OutputFolder
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "loads",
+        formatter_class=HelpFormatter,
         help="aerodynamic coefficients, admittance fit, weighting functions, force histories",
         description=(
             "Class 365 leading car: plot the force coefficients versus yaw, the optax fit of "
@@ -46,10 +48,16 @@ def register(subparsers) -> None:
         default=5,
         help="wind stations over the 20 m car (spatial averaging; default 5)",
     )
-    p.add_argument("--formulation", choices=["nonlinear", "linear"], default="nonlinear")
+    p.add_argument(
+        "--formulation",
+        choices=["nonlinear", "linear"],
+        default="nonlinear",
+        help="quasi-steady load at the instantaneous wind, then filtered (nonlinear), or the "
+        "paper's Eq. 3 linearised about the mean wind (linear)",
+    )
     p.add_argument("--fit-steps", type=int, default=3000, help="Adam steps of the fit")
     p.add_argument("--seed", type=int, default=0, help="random seed of the wind fields")
-    p.add_argument("--out", default="cwjax-out", help="output folder (default cwjax-out)")
+    p.add_argument("--out", default="cwjax-out", help="output folder")
     p.set_defaults(func=run)
 
 
@@ -73,6 +81,16 @@ def _check_args(args) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    _check_args(args)
+    stage = OutputFolder(args.out)  # checked before anything is computed
+    with stage:
+        paths = _compute_and_write(args, stage)
+        for path in stage.commit(paths):
+            print(f"wrote {path}")
+    return 0
+
+
+def _compute_and_write(args, out) -> list:
     import jax
     import jax.numpy as jnp
     import numpy as np
@@ -83,21 +101,20 @@ def run(args: argparse.Namespace) -> int:
     from ..plot import _aero as pa
     from ..plot import save_figure
 
-    _check_args(args)
-    out = Path(args.out)
+    paths = []
     coef = aero.class365_leading_car()
     adm = aero.AdmittanceParameters()
 
     ds = ads.coefficients_dataset(coef)
-    io.write_netcdf(ds, out / "aero_coefficients.nc")
-    save_figure(pa.plot_coefficients(ds), out / "aero_coefficients.png")
+    paths.append(io.write_netcdf(ds, out / "aero_coefficients.nc"))
+    paths.append(save_figure(pa.plot_coefficients(ds), out / "aero_coefficients.png"))
 
     data = aero.load_demo_admittance()
     fit = aero.fit_admittance(data, steps=args.fit_steps)
     ds = ads.admittance_dataset(data, fit)
     ds.attrs["data"] = "SYNTHETIC demo data (cwjax.aero.make_demo_admittance), not measured"
-    io.write_netcdf(ds, out / "aero_admittance.nc")
-    save_figure(pa.plot_admittance_fit(ds), out / "aero_admittance.png")
+    paths.append(io.write_netcdf(ds, out / "aero_admittance.nc"))
+    paths.append(save_figure(pa.plot_admittance_fit(ds), out / "aero_admittance.png"))
     print(
         "admittance fit: n_bar_prime",
         np.round(np.asarray(fit.n_bar_prime), 4),
@@ -106,8 +123,8 @@ def run(args: argparse.Namespace) -> int:
     )
 
     ds = ads.weighting_dataset(adm, 22.0, mph_to_m_s(100.0), float(coef.car_length))
-    io.write_netcdf(ds, out / "aero_weighting.nc")
-    save_figure(pa.plot_weighting_functions(ds), out / "aero_weighting.png")
+    paths.append(io.write_netcdf(ds, out / "aero_weighting.nc"))
+    paths.append(save_figure(pa.plot_weighting_functions(ds), out / "aero_weighting.png"))
 
     speeds = [mph_to_m_s(v) for v in args.speeds_mph]
     length = float(coef.car_length)
@@ -141,14 +158,13 @@ def run(args: argparse.Namespace) -> int:
             "wind": "Kaimal/Davenport field (cwjax.wind)",
         },
     )
-    io.write_netcdf(ds, out / "aero_loads.nc")
+    paths.append(io.write_netcdf(ds, out / "aero_loads.nc"))
     for name in ("side_force", "lift", "roll_moment"):
-        save_figure(pa.plot_force_histories(ds, name), out / f"aero_{name}.png")
+        paths.append(save_figure(pa.plot_force_histories(ds, name), out / f"aero_{name}.png"))
     for c in range(ds.sizes["case"]):
         f = ds["side_force"].isel(case=c).values
         print(
             f"V = {case_v[c] / 0.44704:5.1f} mph, U = {case_u[c]:4.1f} m/s: side force mean "
             f"{f.mean():9.0f} N, std {f.std():7.0f} N"
         )
-    print(f"wrote aero_*.png and aero_*.nc into {out}")
-    return 0
+    return paths

@@ -3,23 +3,25 @@
 from __future__ import annotations
 
 import argparse
-import sys
 import time
-from pathlib import Path
 
+from ._common import HelpFormatter, OutputFolder
+from ._common import progress as _progress
 from ._workers import add_workers_argument, workers_from
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "paper",
+        formatter_class=HelpFormatter,
         help="run Baker et al.'s cross-wind study (24 constant + 8 sudden-wind runs)",
         description=(
             "Cases A, B, C of Table 1 × mean wind 0, 10, 15, 22 m/s × twist 1:126, 1:91 under "
             "a constant turbulent cross wind (one compiled run function, spread over --workers "
             "processes), and the sudden "
             "cross wind (shelter exit) for case A. Writes tables.csv, paper.nc, figures "
-            "and report.md into --out."
+            "and report.md into --out, all at the end (checkpoints while it runs go to a "
+            "temporary folder beside it, kept if the run fails)."
         ),
     )
     p.add_argument("--out", default="cwjax-out/paper", help="output folder")
@@ -28,8 +30,8 @@ def register(subparsers) -> None:
         action="store_true",
         help="reduced run: 320 m track, cases A and C, U = 0 and 22 m/s, twist 1:126",
     )
-    p.add_argument("--seeds", type=int, default=1, help="turbulence realisations (default 1)")
-    p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
+    p.add_argument("--seeds", type=int, default=1, help="turbulence realisations")
+    p.add_argument("--seed", type=int, default=0, help="first seed")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument(
         "--track-stiffness-mn-m",
@@ -44,10 +46,6 @@ def register(subparsers) -> None:
     )
     add_workers_argument(p)
     p.set_defaults(func=run)
-
-
-def _progress(msg: str) -> None:
-    print(f"[{time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -66,22 +64,24 @@ def run(args: argparse.Namespace) -> int:
     from ..vehicle import class365_like, with_track_stiffness
 
     options = paper_options(quick=args.quick, seeds=args.seeds, seed=args.seed)
-    out = Path(args.out)
+    stage = OutputFolder(args.out, keep_partial=True)  # checked before anything compiles
     t0 = time.perf_counter()
 
     def on_seed(result):
-        # after every seed: tables and NetCDF so far (atomic), so nothing finished is lost
-        write_tables(result, out)
-        _progress(f"wrote {len(result.scenarios)} runs to {out / 'tables.csv'}, {out / 'paper.nc'}")
+        # after every seed: tables and NetCDF so far into the staging folder (kept if the
+        # run fails), so nothing finished is lost
+        write_tables(result, stage.dir)
+        _progress(f"saved {len(result.scenarios)} runs so far (in {stage.dir})")
 
-    vehicle = class365_like()
-    if args.track_stiffness_mn_m is not None:
-        vehicle = with_track_stiffness(vehicle, 1e6 * args.track_stiffness_mn_m)
-        _progress(f"compliant track: {args.track_stiffness_mn_m:g} MN/m per wheel")
-    result = paper_study(
-        options, vehicle=vehicle, progress=_progress, on_seed=on_seed, workers=workers
-    )
-    paths = write_study(result, out, figures=not args.no_figures)
+    with stage:
+        vehicle = class365_like()
+        if args.track_stiffness_mn_m is not None:
+            vehicle = with_track_stiffness(vehicle, 1e6 * args.track_stiffness_mn_m)
+            _progress(f"compliant track: {args.track_stiffness_mn_m:g} MN/m per wheel")
+        result = paper_study(
+            options, vehicle=vehicle, progress=_progress, on_seed=on_seed, workers=workers
+        )
+        paths = stage.commit(write_study(result, stage.dir, figures=not args.no_figures))
     wall = time.perf_counter() - t0
     ok = len(result.scenarios) - len(result.failures)
     print(f"cwjax paper: {ok}/{len(result.scenarios)} runs completed in {wall:.1f} s")

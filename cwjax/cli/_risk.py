@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import sys
 import time
-from pathlib import Path
 
+from ._common import HelpFormatter, OutputFolder, check_twist_ratio
+from ._common import progress as _progress
 from ._workers import add_workers_argument, workers_from
 
 
@@ -31,9 +31,9 @@ def register(subparsers) -> None:
             "twist): distribution of the peak 2 m-mean ΔQ/Q and Y/Q, P(ΔQ/Q ≥ 0.9) and "
             "P(ΔQ/Q ≥ 1) with Clopper–Pearson intervals, and the convergence of the "
             "estimate with N. Writes risk.csv, risk.nc, convergence.csv, failures.csv, "
-            "timings.txt and figures into --out (see docs/risk.md)."
+            "timings.txt and figures into --out at the end (see docs/risk.md)."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--out", default="cwjax-out/risk", help="output folder")
     p.add_argument("--case", default="A", help="case of the paper's Table 1 (A, B or C)")
@@ -67,7 +67,8 @@ def register(subparsers) -> None:
     p.add_argument(
         "--scheduler",
         default=None,
-        help="address of a Dask scheduler (tcp://host:8786): run on that cluster",
+        help="address of a Dask scheduler (tcp://host:8786): run on that cluster (default: "
+        "none, run here)",
     )
     p.add_argument(
         "--local-workers",
@@ -83,10 +84,6 @@ def register(subparsers) -> None:
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     add_workers_argument(p)
     p.set_defaults(func=run)
-
-
-def _progress(msg: str) -> None:
-    print(f"[{time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -115,9 +112,11 @@ def run(args: argparse.Namespace) -> int:
             "devices in one process (--workers 1) or several worker processes"
         )
     workers = 1 if dask or args.devices != 1 else workers_from(args)
+    check_twist_ratio("--twist", args.twist)
+    if not 0 < args.confidence < 1:
+        raise ValueError(f"--confidence = {args.confidence:g}; allowed: (0, 1)")
     from ..studies._monte_carlo import (
         RiskSpec,
-        monte_carlo,
         quick_risk_layout,
         risk_layout,
         summary_line,
@@ -132,14 +131,35 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         layout=quick_risk_layout() if args.quick else risk_layout(),
     )
-    out = Path(args.out)
     memory = None if args.memory_gb is None else args.memory_gb * 1e9
     t0 = time.perf_counter()
 
     def on_wind(result):
-        # after every mean wind: tables and NetCDF so far (atomic), so nothing finished is lost
-        write_risk(result, out, figures=False)
-        _progress(f"wrote {len(result.peaks)} mean wind(s) to {out / 'risk.csv'}")
+        # after every mean wind: tables and NetCDF so far into the staging folder (kept if
+        # the run fails), so nothing finished is lost
+        write_risk(result, stage.dir, figures=False)
+        _progress(f"saved {len(result.peaks)} mean wind(s) so far (in {stage.dir})")
+
+    stage = OutputFolder(args.out, keep_partial=True)  # checked before anything compiles
+    with stage:
+        result = _run_study(args, spec, memory, workers, on_wind)
+        paths = stage.commit(write_risk(result, stage.dir, figures=not args.no_figures))
+    wall = time.perf_counter() - t0
+    runs = len(spec.mean_winds) * spec.samples
+    print(
+        f"cwjax risk: {runs} realisations ({len(result.failures)} failed) in {wall:.1f} s, "
+        f"{runs / wall:.3g} runs/s"
+    )
+    for u in result.stats:
+        print(summary_line(result, u))
+    for p in paths:
+        print(f"wrote {p}")
+    return 1 if result.failures else 0
+
+
+def _run_study(args, spec, memory, workers, on_wind):
+    """The Monte Carlo study in this process or on a Dask cluster."""
+    from ..studies._monte_carlo import monte_carlo
 
     if args.scheduler or args.local_workers:
         from ..studies.distributed import local_client, run_on_dask
@@ -180,15 +200,4 @@ def run(args: argparse.Namespace) -> int:
             on_wind=on_wind,
             workers=workers,
         )
-    paths = write_risk(result, out, figures=not args.no_figures)
-    wall = time.perf_counter() - t0
-    runs = len(spec.mean_winds) * spec.samples
-    print(
-        f"cwjax risk: {runs} realisations ({len(result.failures)} failed) in {wall:.1f} s, "
-        f"{runs / wall:.3g} runs/s"
-    )
-    for u in result.stats:
-        print(summary_line(result, u))
-    for p in paths:
-        print(f"wrote {p}")
-    return 1 if result.failures else 0
+    return result

@@ -4,16 +4,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
-from pathlib import Path
 
+from ._common import HelpFormatter, OutputFolder, check_twist_ratio
+from ._common import progress as _progress
 from ._workers import add_workers_argument, workers_from
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "sensitivity",
+        formatter_class=HelpFormatter,
         help="autodiff sensitivities of the peak ΔQ/Q and Y/Q, checked by finite differences",
         description=(
             "Reverse-mode gradients of the smooth peak of the 2 m sliding-mean ΔQ/Q (and Y/Q) "
@@ -22,29 +23,37 @@ def register(subparsers) -> None:
             "around a +1:N twist, a turbulent wind of one seed), each checked against a "
             "central finite difference; elasticities ranked in a tornado plot. Writes "
             "sensitivity.csv (ΔQ/Q), sensitivity_flange_climb.csv (Y/Q), sensitivity.json "
-            "and tornado.png into --out (see docs/sensitivity.md)."
+            "and tornado.png into --out at the end (see docs/sensitivity.md)."
         ),
     )
     p.add_argument("--out", default="cwjax-out/sensitivity", help="output folder")
-    p.add_argument("--case", choices=["A", "B", "C"], default="A", help="paper case (A)")
-    p.add_argument("--speed-mph", type=float, default=None, help="train speed (case default)")
+    p.add_argument("--case", choices=["A", "B", "C"], default="A", help="paper case")
     p.add_argument(
-        "--deficiency-mm", type=float, default=None, help="cant deficiency, < 0 for excess"
+        "--speed-mph", type=float, default=None, help="train speed [mph] (default: the case's)"
     )
-    p.add_argument("--mean-wind", type=float, default=20.0, help="mean wind U [m/s] (20)")
-    p.add_argument("--twist-ratio", type=float, default=126.0, help="+1:N twist (126)")
-    p.add_argument("--seed", type=int, default=0, help="turbulence seed (0)")
+    p.add_argument(
+        "--deficiency-mm",
+        type=float,
+        default=None,
+        help="cant deficiency [mm], < 0 for excess (default: the case's)",
+    )
+    p.add_argument("--mean-wind", type=float, default=20.0, help="mean wind U [m/s]")
+    p.add_argument("--twist-ratio", type=float, default=126.0, help="+1:N twist, N ≥ 10")
+    p.add_argument("--seed", type=int, default=0, help="turbulence seed")
     p.add_argument("--before-m", type=float, default=100.0, help="run before the twist [m]")
     p.add_argument("--after-m", type=float, default=60.0, help="run after the twist [m]")
-    p.add_argument(
-        "--temperature", type=float, default=0.01, help="smooth-peak temperature T (0.01)"
-    )
+    p.add_argument("--temperature", type=float, default=0.01, help="smooth-peak temperature T")
     p.add_argument(
         "--parameters",
         default="all",
         help="comma-separated parameter names (default all; see docs/sensitivity.md)",
     )
-    p.add_argument("--mode", choices=["reverse", "forward"], default="reverse")
+    p.add_argument(
+        "--mode",
+        choices=["reverse", "forward"],
+        default="reverse",
+        help="autodiff mode of the gradients",
+    )
     p.add_argument(
         "--fd-step",
         type=float,
@@ -65,17 +74,13 @@ def register(subparsers) -> None:
         "--mc-seeds",
         type=int,
         default=0,
-        help="also the smoothed Monte Carlo exceedance probability over this many seeds",
+        help="also the smoothed Monte Carlo exceedance probability over this many seeds (0: none)",
     )
-    p.add_argument("--mc-threshold", type=float, default=0.6, help="exceedance level c (0.6)")
-    p.add_argument("--mc-tau", type=float, default=0.02, help="sigmoid width τ (0.02)")
+    p.add_argument("--mc-threshold", type=float, default=0.6, help="exceedance level c")
+    p.add_argument("--mc-tau", type=float, default=0.02, help="sigmoid width τ")
     p.add_argument("--no-figures", action="store_true", help="skip tornado.png")
     add_workers_argument(p)
     p.set_defaults(func=run)
-
-
-def _progress(msg: str) -> None:
-    print(f"[{time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
 
 
 def point_from_args(args: argparse.Namespace):
@@ -83,6 +88,22 @@ def point_from_args(args: argparse.Namespace):
     from .._units import MM, MPH
     from ..studies._sensitivity_point import SensitivityPoint
 
+    # the ranges of `SensitivityPoint`, stated in the flags' units
+    check_twist_ratio("--twist-ratio", args.twist_ratio)
+    if args.speed_mph is not None and not 5.0 / MPH <= args.speed_mph <= 120.0 / MPH:
+        raise ValueError(
+            f"--speed-mph = {args.speed_mph:g} mph; allowed: [{5.0 / MPH:.2f}, "
+            f"{120.0 / MPH:.1f}] mph (5 to 120 m/s)"
+        )
+    if args.deficiency_mm is not None and not -300 <= args.deficiency_mm <= 300:
+        raise ValueError(f"--deficiency-mm = {args.deficiency_mm:g} mm; allowed: [-300, 300] mm")
+    if not 0 < args.mean_wind <= 60:
+        raise ValueError(f"--mean-wind = {args.mean_wind:g} m/s; allowed: (0, 60] m/s")
+    if args.seed < 0:
+        raise ValueError(f"--seed = {args.seed}; allowed: an integer ≥ 0")
+    for flag, value in (("--before-m", args.before_m), ("--after-m", args.after_m)):
+        if not 0 <= value <= 5000:
+            raise ValueError(f"{flag} = {value:g} m; allowed: [0, 5000] m")
     return SensitivityPoint(
         case=args.case,
         speed=None if args.speed_mph is None else args.speed_mph * MPH,
@@ -130,16 +151,23 @@ def run(args: argparse.Namespace, *, point=None) -> int:
         raise ValueError(f"--fd-step = {args.fd_step:g}; allowed range [1e-08, 0.1]")
     ladder = None if args.fd_ladder is None else _ladder_steps(args.fd_ladder)
     workers = workers_from(args)
-    from ..io import write_csv, write_text
     from ..studies import _sensitivity as sens
-    from ..studies._sensitivity_outputs import SENSITIVITY_COLUMNS, sensitivity_rows
 
     t0 = time.perf_counter()
     point = point_from_args(args) if point is None else point
     names = _parameters(args.parameters)
-    problem = sens.sensitivity_problem(point, names)
     if args.mc_seeds:
         sens.check_exceedance_options(args.mc_threshold, args.mc_tau)
+    with OutputFolder(args.out) as stage:  # checked before anything compiles
+        return _run(args, point, names, ladder, workers, stage, t0)
+
+
+def _run(args, point, names, ladder, workers, stage, t0) -> int:
+    from ..io import write_csv, write_text
+    from ..studies import _sensitivity as sens
+    from ..studies._sensitivity_outputs import SENSITIVITY_COLUMNS, sensitivity_rows
+
+    problem = sens.sensitivity_problem(point, names)
     result = sens.sensitivity_study(
         problem,
         mode=args.mode,
@@ -147,7 +175,7 @@ def run(args: argparse.Namespace, *, point=None) -> int:
         progress=_progress,
         workers=workers,
     )
-    out = Path(args.out)
+    out = stage.dir
     paths = [
         write_csv(
             out / "sensitivity.csv",
@@ -191,6 +219,7 @@ def run(args: argparse.Namespace, *, point=None) -> int:
         from ..plot._sensitivity import plot_tornado
 
         paths.append(save_figure(plot_tornado(result), out / "tornado.png"))
+    paths = stage.commit(paths)
     wall = time.perf_counter() - t0
     resp = summary["response"]
     print(

@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
+
+from ._common import HelpFormatter, OutputFolder, check_twist_ratio
+
+#: Shortest paper track: lead-in 100 m + transition 100 m + blend 5 m (`cwjax.track.curve`).
+MIN_LENGTH_M = 205.0
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "track",
+        formatter_class=HelpFormatter,
         help="plot curvature, cant and irregularities of the paper's track cases",
         description=(
             "Build the paper's track case(s) A, B, C (Baker et al. Table 1) with twist faults "
@@ -16,12 +21,14 @@ def register(subparsers) -> None:
             "(SI units, named in the column headers)."
         ),
     )
-    p.add_argument("--case", choices=["A", "B", "C", "all"], default="all")
+    p.add_argument(
+        "--case", choices=["A", "B", "C", "all"], default="all", help="paper case(s) to build"
+    )
     p.add_argument(
         "--twist-ratio",
         type=float,
         default=126.0,
-        help="twist 1:N of the ±faults at 600/1000 m (0 for none; default 126)",
+        help="twist 1:N of the ±faults at 600/1000 m (0 for none, else ≥ 10)",
     )
     p.add_argument(
         "--irregularities",
@@ -31,7 +38,7 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="random seed for the irregularities")
     p.add_argument("--length-m", type=float, default=2000.0, help="track length [m]")
     p.add_argument("--spacing-m", type=float, default=0.5, help="plot sample spacing [m]")
-    p.add_argument("--out", default="cwjax-out", help="output folder (default cwjax-out)")
+    p.add_argument("--out", default="cwjax-out", help="output folder")
     p.set_defaults(func=run)
 
 
@@ -44,44 +51,58 @@ def run(args: argparse.Namespace) -> int:
     from ..plot._track import plot_track
     from ..track._dataset import track_dataset
 
-    if args.spacing_m <= 0 or args.spacing_m > args.length_m:
-        raise ValueError(f"--spacing-m = {args.spacing_m:g} m; allowed: (0, --length-m]")
+    if not MIN_LENGTH_M <= args.length_m <= 1e5:
+        raise ValueError(
+            f"--length-m = {args.length_m:g} m; allowed: [{MIN_LENGTH_M:g}, 100000] m "
+            "(100 m tangent + 100 m transition + a 5 m blend into the curve)"
+        )
+    if not 0 < args.spacing_m <= args.length_m:
+        raise ValueError(f"--spacing-m = {args.spacing_m:g} m; allowed: (0, --length-m] m")
+    if args.length_m / args.spacing_m > 2e6:
+        raise ValueError(
+            f"--spacing-m = {args.spacing_m:g} m gives {args.length_m / args.spacing_m:.3g} "
+            "samples; allowed: at most 2e6 (--length-m / --spacing-m)"
+        )
+    check_twist_ratio("--twist-ratio", args.twist_ratio, zero_ok=True)
     if args.irregularities != "none" and args.irregularities not in tr.SPECTRA:
         raise ValueError(
             f"--irregularities = {args.irregularities!r}; allowed: none, " + ", ".join(tr.SPECTRA)
         )
     ratio = None if args.twist_ratio == 0 else args.twist_ratio
-    out = Path(args.out)
     cases = ["A", "B", "C"] if args.case == "all" else [args.case]
     distance = np.arange(0.0, args.length_m + 0.5 * args.spacing_m, args.spacing_m)
-    for case in cases:
-        track = tr.paper_track(case, twist_ratio=ratio, length=args.length_m)
-        if args.irregularities != "none":
-            key = jax.random.fold_in(jax.random.key(args.seed), "ABC".index(case))
-            irr = tr.random_irregularities(key, args.length_m, spectrum=args.irregularities)
-            track = tr.with_irregularities(track, irr)
-        c = tr.PAPER_CASES[case]
-        attrs = {
-            "case": case,
-            "radius_m": float(c.radius),
-            "speed_m_s": float(c.speed),
-            "applied_cant_m": float(c.cant),
-            "twist_ratio": 0.0 if ratio is None else float(ratio),
-            "irregularities": args.irregularities,
-            "seed": args.seed,
-        }
-        ds = track_dataset(track, distance, attrs)
-        _write_table(ds, out / f"track_{case}.csv")
-        title = (
-            f"case {case}: R = {float(c.radius):g} m, cant {1e3 * float(c.cant):.1f} mm, "
-            f"{float(c.speed) / 0.44704:g} mph"
-        )
-        save_figure(plot_track(ds, title), out / f"track_{case}.png")
-        print(f"wrote {out / f'track_{case}.png'} and {out / f'track_{case}.csv'}")
+    written = []
+    stage = OutputFolder(args.out)  # checked before anything is computed
+    with stage:
+        for case in cases:
+            track = tr.paper_track(case, twist_ratio=ratio, length=args.length_m)
+            if args.irregularities != "none":
+                key = jax.random.fold_in(jax.random.key(args.seed), "ABC".index(case))
+                irr = tr.random_irregularities(key, args.length_m, spectrum=args.irregularities)
+                track = tr.with_irregularities(track, irr)
+            c = tr.PAPER_CASES[case]
+            attrs = {
+                "case": case,
+                "radius_m": float(c.radius),
+                "speed_m_s": float(c.speed),
+                "applied_cant_m": float(c.cant),
+                "twist_ratio": 0.0 if ratio is None else float(ratio),
+                "irregularities": args.irregularities,
+                "seed": args.seed,
+            }
+            ds = track_dataset(track, distance, attrs)
+            written.append(_write_table(ds, stage / f"track_{case}.csv"))
+            title = (
+                f"case {case}: R = {float(c.radius):g} m, cant {1e3 * float(c.cant):.1f} mm, "
+                f"{float(c.speed) / 0.44704:g} mph"
+            )
+            written.append(save_figure(plot_track(ds, title), stage / f"track_{case}.png"))
+        for path in stage.commit(written):
+            print(f"wrote {path}")
     return 0
 
 
-def _write_table(ds, path) -> None:
+def _write_table(ds, path):
     """The Dataset as CSV, one column per variable, unit in the column name (`cant_m`)."""
     from ..io import write_csv
 
@@ -95,4 +116,4 @@ def _write_table(ds, path) -> None:
         for k in ds.data_vars:
             row[names[k]] = repr(float(ds[k].values[i]))
         rows.append(row)
-    write_csv(path, rows, columns)
+    return write_csv(path, rows, columns)

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
+import math
 
 import numpy as np
+
+from ._common import HelpFormatter, OutputFolder
 
 
 def register(subparsers) -> None:
@@ -14,7 +15,7 @@ def register(subparsers) -> None:
         help="simulate a turbulent cross-wind field (Kaimal/Davenport, Deodatis)",
         description="Simulate the paper's turbulent wind field (100 points every 20 m, "
         "z = 3 m, z0 = 0.001 m, Cz = 10) and write wind_field.nc and wind_field.png.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--mean-wind-m-s", type=float, default=22.0, help="mean wind U [m/s]")
     p.add_argument("--seed", type=int, nargs="+", default=[0], help="one or more seeds")
@@ -28,7 +29,7 @@ def register(subparsers) -> None:
     p.add_argument(
         "--max-frequency-hz", type=float, default=10.0, help="top of the simulated band [Hz]"
     )
-    p.add_argument("--out", type=Path, default=Path("cwjax-out"), help="output folder")
+    p.add_argument("--out", default="cwjax-out", help="output folder")
     p.set_defaults(func=run)
 
 
@@ -103,26 +104,66 @@ def run(args) -> int:
     from ..plot import save_figure
     from ..plot._wind import wind_field_figure
 
-    if args.points < 1:
-        raise ValueError(f"points = {args.points} is outside the allowed range [1, inf)")
+    check_args(args)
     positions = np.arange(args.points) * args.spacing_m
     seeds = list(args.seed)
-    fields = [
-        wind.simulate_field(
-            jax.random.key(s),
-            positions,
-            args.duration_s,
-            args.dt_s,
-            args.mean_wind_m_s,
-            height=args.height_m,
-            roughness=args.roughness_m,
-            decay=args.decay,
-            max_frequency=args.max_frequency_hz,
-        )
-        for s in seeds
-    ]
-    ds = build_dataset(args, fields, seeds)
-    nc = write_netcdf(ds, args.out / "wind_field.nc")
-    png = save_figure(wind_field_figure(ds), args.out / "wind_field.png")
-    print(f"wrote {nc} and {png}")
+    stage = OutputFolder(args.out)  # checked before anything is computed
+    with stage:
+        fields = [
+            wind.simulate_field(
+                jax.random.key(s),
+                positions,
+                args.duration_s,
+                args.dt_s,
+                args.mean_wind_m_s,
+                height=args.height_m,
+                roughness=args.roughness_m,
+                decay=args.decay,
+                max_frequency=args.max_frequency_hz,
+            )
+            for s in seeds
+        ]
+        ds = build_dataset(args, fields, seeds)
+        nc = write_netcdf(ds, stage / "wind_field.nc")
+        png = save_figure(wind_field_figure(ds), stage / "wind_field.png")
+        for path in stage.commit([nc, png]):
+            print(f"wrote {path}")
     return 0
+
+
+def check_args(args) -> None:
+    """Every flag of `cwjax wind` against its allowed range, named as on the command line."""
+
+    def positive(flag, value, unit):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{flag} = {value:g} {unit}; allowed: > 0 {unit}")
+
+    if args.points < 1:
+        raise ValueError(f"--points = {args.points}; allowed: an integer ≥ 1")
+    for seed in args.seed:
+        if seed < 0:
+            raise ValueError(f"--seed = {seed}; allowed: integers ≥ 0")
+    positive("--mean-wind-m-s", args.mean_wind_m_s, "m/s")
+    positive("--duration-s", args.duration_s, "s")
+    positive("--dt-s", args.dt_s, "s")
+    positive("--spacing-m", args.spacing_m, "m")
+    positive("--height-m", args.height_m, "m")
+    positive("--roughness-m", args.roughness_m, "m")
+    positive("--decay", args.decay, "")
+    positive("--max-frequency-hz", args.max_frequency_hz, "Hz")
+    if args.height_m <= args.roughness_m:
+        raise ValueError(
+            f"--height-m {args.height_m:g} m must be above the roughness --roughness-m "
+            f"{args.roughness_m:g} m (log wind profile)"
+        )
+    if args.duration_s < args.dt_s:
+        raise ValueError(
+            f"--duration-s = {args.duration_s:g} s; allowed: ≥ --dt-s = {args.dt_s:g} s"
+        )
+    nyquist = 0.5 / args.dt_s
+    if args.max_frequency_hz > nyquist:
+        raise ValueError(
+            f"--dt-s = {args.dt_s:g} s is too coarse for --max-frequency-hz = "
+            f"{args.max_frequency_hz:g} Hz; allowed: --dt-s ≤ {0.5 / args.max_frequency_hz:g} s "
+            "(Nyquist) or a lower --max-frequency-hz"
+        )

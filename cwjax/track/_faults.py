@@ -157,7 +157,7 @@ def paper_twist_faults(
     """
     slope = 1.0 / jnp.asarray(ratio, dtype=float)
     if is_concrete(ratio):
-        check_range("ratio", ratio, "", low=10.0)
+        check_range("paper_twist_faults: twist_ratio (1:N)", ratio, "", low=10.0)
     return twist_faults(
         jnp.stack([jnp.asarray(positive_at, float), jnp.asarray(negative_at, float)]),
         slope=jnp.stack([slope, -slope]),

@@ -178,6 +178,12 @@ class Track(eqx.Module):
 
         C² in `s` for the layout and twist faults, and for sampled channels inside their
         record (C¹ at its ends); differentiable in every leaf.
+
+        **Outside `[0, length]`** nothing is raised (the wheelsets of a car at either end
+        of the track lie beyond it, and traced `s` cannot be checked): the design curvature,
+        cant and gradient hold their end-knot values, the elevation continues along the end
+        gradient, twist faults keep their ramps and sampled irregularity channels hold their
+        end values. Check a distance yourself with `0 <= s <= track.length` when it matters.
         """
         s = jnp.asarray(s, dtype=self.knots.dtype)
         kappa, _ = _piecewise_linear(s, self.knots, self.curvature, self.blend)

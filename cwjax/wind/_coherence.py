@@ -1,4 +1,4 @@
-"""Spatial coherence of u' between two points on the track (paper-method §2).
+"""Spatial coherence of u' between two points on the track (docs/method.md §2).
 
 A coherence here is the real root-coherence `γ_jk(n)` that builds the one-sided
 cross-spectral matrix `S_jk(n) = sqrt(S_j S_k) γ_jk(n)`; it must make that matrix positive
@@ -20,7 +20,7 @@ from .._types import Array, ArrayLike, Float
 def davenport_coherence(frequency, separation, mean_speed, decay=10.0):
     """Davenport coherence `γ = exp(-C n |Δ| / U)` [-].
 
-    (Davenport 1961; paper-method §2 with `C = Cz = 10`.) In angular form
+    (Davenport 1961; docs/method.md §2 with `C = Cz = 10`.) In angular form
     `exp(-C ω |Δ| / (2π U))`.
 
     **Arguments** (broadcasting): `frequency` n [Hz] ≥ 0; `separation` Δ [m] (sign ignored);

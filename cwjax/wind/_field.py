@@ -1,4 +1,4 @@
-"""Multivariate turbulent wind field by Deodatis' spectral representation (paper-method §2).
+"""Multivariate turbulent wind field by Deodatis' spectral representation (docs/method.md §2).
 
 Method (Deodatis 1996, "Simulation of ergodic multivariate stochastic processes", J. Eng.
 Mech. 122(8), eqs. 41–48 rewritten for one-sided spectra in cyclic frequency):
@@ -39,7 +39,6 @@ import numpy as np
 import scipy.fft
 
 from .._checks import (
-    check_finite,
     check_increasing,
     check_nonnegative,
     check_positive,
@@ -51,8 +50,19 @@ from ._base import AbstractWind
 from ._coherence import AbstractCoherence, Davenport
 from ._spectra import AbstractSpectrum, Kaimal
 
-PAPER_POINTS = 100  # wind points along the track (paper-method §2)
+PAPER_POINTS = 100  # wind points along the track (docs/method.md §2)
 PAPER_SPACING = 20.0  # m between them
+
+
+def check_positions(positions, name: str = "positions") -> None:
+    """`ValueError` unless `positions` [m] is a 1-D, non-empty, finite, strictly increasing
+    array (concrete values; traced ones are checked for their shape only)."""
+    shape = np.shape(positions)
+    if len(shape) != 1 or shape[0] < 1:
+        raise ValueError(
+            f"{name} has shape {shape}; allowed: a 1-D array of at least one track position [m]"
+        )
+    check_increasing(name, positions, "m")
 
 
 def paper_positions() -> Float[Array, " 100"]:
@@ -251,7 +261,7 @@ def spectral_factors(
     """
     spectrum = Kaimal() if spectrum is None else spectrum
     coherence = Davenport() if coherence is None else coherence
-    check_increasing("positions", positions, "m")
+    check_positions(positions)
     check_positive("dt", dt, "s")
     check_positive("mean_speed", mean_speed, "m/s")
     if regularization not in ("jitter", "clip"):
@@ -415,7 +425,7 @@ def simulate_field(
     check_positive("mean_speed", mean_speed, "m/s")
     check_positive("duration", duration, "s")
     check_positive("dt", dt, "s")
-    check_finite("positions", positions, "m")
+    check_positions(positions)
     n_times = int(round(float(duration) / float(dt))) + 1
     if n_times < 2:
         raise ValueError(

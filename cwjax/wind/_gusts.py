@@ -31,7 +31,7 @@ class UniformWind(AbstractWind):
 
 
 class ConstantWind(AbstractWind):
-    """Steady wind `U` switched on smoothly along the track (paper-method §4).
+    """Steady wind `U` switched on smoothly along the track (docs/method.md §4).
 
     `u(x) = U · s((x − onset) / onset_length)`, `s` the C¹ smoothstep: 0 before `onset` [m],
     `U` after `onset + onset_length` [m]. Paper: forces introduced from 250 m (the ramp
@@ -78,7 +78,7 @@ class ShelterExit(AbstractWind):
 
     `u(x, t) = s((x − shelter_end + transition) / transition) · wind(x, t)`: fully sheltered
     before `shelter_end − transition` [m], fully exposed from `shelter_end` [m]
-    (paper-method §4, "sudden cross wind"). The short C¹ `transition` (default 1 m, ≪ the
+    (docs/method.md §4, "sudden cross wind"). The short C¹ `transition` (default 1 m, ≪ the
     20 m car) keeps derivatives finite; the partial exposure of the car comes from the
     stations of `seen_by_train`, not from this ramp. A number for `wind` means a steady
     `UniformWind`.
@@ -106,7 +106,7 @@ class ShelterExit(AbstractWind):
 
 
 class CosineGust(AbstractWind):
-    """1-cos gust on a steady wind, uniform along the track (paper-method §6).
+    """1-cos gust on a steady wind, uniform along the track (docs/method.md §6).
 
     `u(t) = U + (A/2)(1 − cos(2π (t − start) / duration))` for
     `start ≤ t ≤ start + duration`, `U` otherwise: peak `U + A` at mid-gust, C¹ in `t`.

@@ -1,4 +1,4 @@
-"""The wind seen by a train moving through a wind field (paper-method §2, last bullet)."""
+"""The wind seen by a train moving through a wind field (docs/method.md §2, last bullet)."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ class WindSeen(eqx.Module):
     """Wind normal to the track as seen at stations along a moving train.
 
     See `docs/conventions.md` (Wind → aero). `relative_speed` and `yaw` are derived:
-    `U_R = sqrt(u² + V²)`, `β = atan2(u, V)` (paper-method §2; the paper's printed
+    `U_R = sqrt(u² + V²)`, `β = atan2(u, V)` (docs/method.md §2; the paper's printed
     `tan⁻¹(V/u)` is a typo).
 
     **Fields**
@@ -59,7 +59,7 @@ def seen_by_train(
     """Sample a wind along the path of a train running at constant speed.
 
     The reference point (the car's front end) is at `x(t) = start + V t`; station `s` is at
-    `x(t) + s`; `u[t, s] = wind.velocity(x(t) + s, t)` (paper-method §2: the field is
+    `x(t) + s`; `u[t, s] = wind.velocity(x(t) + s, t)` (docs/method.md §2: the field is
     interpolated linearly between its 20 m points).
 
     **Arguments**

@@ -1,4 +1,4 @@
-"""Point spectra of the longitudinal turbulence u' (paper-method §2).
+"""Point spectra of the longitudinal turbulence u' (docs/method.md §2).
 
 All spectra are **one-sided** in cyclic frequency `n` [Hz]: `σ_u² = ∫_0^∞ S(n) dn`,
 `S` in [m²/s²/Hz]. The paper prints the Kaimal spectrum in angular frequency; the cyclic
@@ -12,11 +12,12 @@ import math
 
 import equinox as eqx
 import jax.numpy as jnp
+import numpy as np
 
-from .._checks import check_positive
+from .._checks import check_positive, is_concrete
 from .._types import Array, ArrayLike, Float
 
-VON_KARMAN_CONSTANT = 0.4  # K in u* = K U / ln(z / z0) (paper-method §2)
+VON_KARMAN_CONSTANT = 0.4  # K in u* = K U / ln(z / z0) (docs/method.md §2)
 # ∫_0^∞ 4 dx / (1 + 70.8 x²)^(5/6) = 4 sqrt(π) Γ(1/3) / (2 sqrt(70.8) Γ(5/6)) = 0.99985
 # (the customary 70.8 is rounded from 70.78, which would give exactly 1)
 VON_KARMAN_NORM = (
@@ -24,11 +25,30 @@ VON_KARMAN_NORM = (
 )
 
 
-def friction_velocity(mean_speed, height=3.0, roughness=0.001):
-    """Friction velocity `u* = K U / ln(z / z0)` [m/s], K = 0.4 (log law, paper-method §2).
+def check_height_above_roughness(height, roughness) -> None:
+    """`ValueError` unless `0 < roughness < height` [m] (concrete values; the log law
+    `ln(z / z0)` needs the height above the roughness length)."""
+    check_positive("height", height, "m")
+    check_positive("roughness", roughness, "m")
+    if not is_concrete((height, roughness)):
+        return
+    z, z0 = np.asarray(height, float), np.asarray(roughness, float)
+    if np.any(z <= z0):
+        zb, z0b = np.broadcast_arrays(z, z0)
+        i = np.unravel_index(int(np.argmax(zb <= z0b)), zb.shape)
+        raise ValueError(
+            f"height {float(zb[i]):g} m must be above the roughness {float(z0b[i]):g} m "
+            "(log wind profile ln(z / z0); allowed: 0 < roughness < height)"
+        )
 
-    **Arguments**: `mean_speed` U [m/s] at `height` z [m]; `roughness` length z0 [m].
+
+def friction_velocity(mean_speed, height=3.0, roughness=0.001):
+    """Friction velocity `u* = K U / ln(z / z0)` [m/s], K = 0.4 (log law, docs/method.md §2).
+
+    **Arguments**: `mean_speed` U [m/s] at `height` z [m]; `roughness` length z0 [m],
+    `0 < z0 < z` (checked for concrete values: `ValueError`).
     """
+    check_height_above_roughness(height, roughness)
     return VON_KARMAN_CONSTANT * jnp.asarray(mean_speed) / jnp.log(height / roughness)
 
 
@@ -36,7 +56,7 @@ def kaimal_psd(frequency, mean_speed, height=3.0, roughness=0.001):
     """One-sided Kaimal spectrum `S(n)` [m²/s²/Hz] of the longitudinal turbulence.
 
     `n S(n) / u*² = 200 f / (1 + 50 f)^(5/3)`, `f = n z / U`, `u* = 0.4 U / ln(z / z0)`
-    (Kaimal et al. 1972, in the form of Baker et al., paper-method §2). Written as
+    (Kaimal et al. 1972, in the form of Baker et al., docs/method.md §2). Written as
     `S = 200 (z/U) u*² / (1 + 50 f)^(5/3)` so it is finite at `n = 0`.
 
     **Arguments**
@@ -85,16 +105,14 @@ class AbstractSpectrum(eqx.Module):
 class Kaimal(AbstractSpectrum):
     """Kaimal spectrum (the paper's, `kaimal_psd`) at `height` z [m] over `roughness` z0 [m].
 
-    Defaults: z = 3 m, z0 = 0.001 m (open country), paper-method §2.
+    Defaults: z = 3 m, z0 = 0.001 m (open country), docs/method.md §2.
     """
 
     height: Float[Array, ""] = eqx.field(converter=jnp.asarray, default=3.0)
     roughness: Float[Array, ""] = eqx.field(converter=jnp.asarray, default=0.001)
 
     def __check_init__(self):
-        check_positive("height", self.height, "m")
-        check_positive("roughness", self.roughness, "m")
-        check_positive("height / roughness - 1", self.height / self.roughness - 1.0, "")
+        check_height_above_roughness(self.height, self.roughness)
 
     def __call__(self, frequency, mean_speed):
         return kaimal_psd(frequency, mean_speed, self.height, self.roughness)
