@@ -314,7 +314,7 @@ def test_help_shows_defaults_as_typed(capsys):
     with pytest.raises(SystemExit):
         main(["risk", "--help"])
     text = " ".join(capsys.readouterr().out.split())
-    assert "(default: 126)" in text
+    assert "(default: 126)" in text and "comma-separated (default: 10,15,20,25)" in text
 
 
 # -- physical sanity guards ------------------------------------------------------------------

@@ -42,7 +42,9 @@ def register(subparsers) -> None:
         "--winds-m-s",
         type=_winds,
         default=DEFAULT_WINDS,
-        help="mean winds [m/s], comma-separated",
+        help="mean winds [m/s], comma-separated (default: "
+        + ",".join(f"{u:g}" for u in DEFAULT_WINDS)
+        + ")",
     )
     p.add_argument(
         "--samples", type=int, default=DEFAULT_SAMPLES, help="realisations per mean wind"
