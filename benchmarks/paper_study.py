@@ -126,13 +126,14 @@ def main() -> None:
     diffs = []
     for i in picks:
         r = jax.block_until_ready(one(vehicle, tracks[i], loads[i], V[i], settings))
-        d_dq = abs(float(r.peak_unloading) - float(out.peak_unloading[i]))
-        d_yq = abs(float(r.peak_flange_climb) - float(out.peak_flange_climb[i]))
+        d_dq = abs(float(r.peak_unloading_ratio) - float(out.peak_unloading_ratio[i]))
+        d_yq = abs(float(r.peak_flange_climb_ratio) - float(out.peak_flange_climb_ratio[i]))
         diffs += [d_dq, d_yq]
         print(
-            f"  loop {scen[i].label}: peak dQ/Q {float(r.peak_unloading):.4f} (vmap "
-            f"{float(out.peak_unloading[i]):.4f}), peak Y/Q {float(r.peak_flange_climb):.4f} "
-            f"(vmap {float(out.peak_flange_climb[i]):.4f}), steps {int(r.num_steps)} "
+            f"  loop {scen[i].label}: peak dQ/Q {float(r.peak_unloading_ratio):.4f} (vmap "
+            f"{float(out.peak_unloading_ratio[i]):.4f}), "
+            f"peak Y/Q {float(r.peak_flange_climb_ratio):.4f} "
+            f"(vmap {float(out.peak_flange_climb_ratio[i]):.4f}), steps {int(r.num_steps)} "
             f"(vmap {int(out.num_steps[i])})",
             flush=True,
         )

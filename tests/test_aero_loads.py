@@ -29,7 +29,7 @@ def seen(u, dt, stations=(0.0,), mean=U, train=V):
 
 
 def kaimal_psd(n, mean, z=3.0, z0=0.001):
-    """One-sided Kaimal spectrum [m²/s²/Hz] (paper-method §2), independent of cwjax.wind."""
+    """One-sided Kaimal spectrum [m²/s²/Hz] (docs/method.md §2), independent of cwjax.wind."""
     ustar = 0.4 * mean / np.log(z / z0)
     f = n * z / mean
     return ustar**2 * 200.0 * (z / mean) / (1.0 + 50.0 * f) ** (5.0 / 3.0)

@@ -137,7 +137,7 @@ def test_physics_direction(again):
     res = again
     idx = {(s.scenario, s.case, s.mean_wind): i for i, s in enumerate(res.scenarios)}
     level = {k: _quiet_level(res, i)[0] for k, i in idx.items()}
-    peak = {k: float(res.metrics.peak_unloading[i]) for k, i in idx.items()}
+    peak = {k: float(res.metrics.peak_unloading_ratio[i]) for k, i in idx.items()}
     for case in ("A", "C"):
         assert level[("constant", case, 22.0)] > level[("constant", case, 0.0)] + 0.05
     for u in (0.0, 22.0):

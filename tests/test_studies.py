@@ -255,7 +255,7 @@ def test_metrics_against_numpy():
     np.testing.assert_allclose(np.asarray(m.unloading), dq, rtol=1e-12)
     np.testing.assert_allclose(np.asarray(m.flange_climb), yq, rtol=1e-12)
     i, w = np.unravel_index(np.argmax(dq), dq.shape)
-    assert float(m.peak_unloading) == pytest.approx(dq.max(), rel=1e-12)
+    assert float(m.peak_unloading_ratio) == pytest.approx(dq.max(), rel=1e-12)
     assert int(m.peak_unloading_wheel) == w == 5
     assert float(m.peak_unloading_at) == pytest.approx(d[i] - 8.22, abs=1e-12)
     above = dq[:, 5] >= 1.0
@@ -273,9 +273,9 @@ def test_metrics_of_a_failed_run_use_the_finite_part_only():
     Q[150:] = np.nan  # the solver stopped at 74.5 m
     Y = np.full((200, 8), 4e3)
     m = derailment_metrics(_FakeTraj(d, Q, Y, Q0, ok=False, reached=74.5), 2.0)
-    assert np.isfinite(float(m.peak_unloading))
-    assert float(m.peak_unloading) == pytest.approx(0.2, rel=1e-12)
-    assert float(m.peak_flange_climb) == pytest.approx(0.1, rel=1e-12)
+    assert np.isfinite(float(m.peak_unloading_ratio))
+    assert float(m.peak_unloading_ratio) == pytest.approx(0.2, rel=1e-12)
+    assert float(m.peak_flange_climb_ratio) == pytest.approx(0.1, rel=1e-12)
     assert np.all(np.isnan(np.asarray(m.unloading)[150:]))
     assert not bool(m.ok)
 
@@ -328,14 +328,16 @@ def _synthetic_result(layout, seeds=(0, 1), fail=None):
         Q0=np.full((n, 8), 5e4),
         car_roll=np.zeros((n, k)),
         car_lateral_acceleration=np.zeros((n, k)),
-        peak_unloading=dq,
+        peak_unloading_ratio=dq,
         peak_unloading_wheel=np.full(n, 3),
         peak_unloading_at=np.full(n, 1.0),
         full_unloading_length=np.where(dq >= 1.0, 2.0, 0.0),
         full_unloading_wheel=np.zeros(n),
-        peak_flange_climb=yq,
+        peak_flange_climb_ratio=yq,
         peak_flange_climb_wheel=np.zeros(n, int),
         peak_flange_climb_at=np.zeros(n),
+        smooth_peak_unloading_ratio=dq,
+        smooth_peak_flange_climb_ratio=yq,
         ok=ok,
         result=np.where(ok, 0, 4),
         distance_reached=np.where(ok, d[-1], 110.0),
@@ -398,6 +400,41 @@ def test_failed_run_is_reported_not_hidden(tmp_path):
     assert "failed at 110.0 m" in report and "max_steps" in report
     fails = (tmp_path / "failures.csv").read_text().splitlines()
     assert len(fails) == 2 and "110.0" in fails[1]
+
+
+def test_gradients_reach_tables_netcdf_and_report(tmp_path):
+    """With `gradients`, the per-run derivatives land in the last columns of tables.csv,
+    in paper.nc and in a report table, run by run (values from the result, not recomputed)."""
+    import csv
+    import dataclasses
+
+    import xarray as xr
+
+    from cwjax.studies import TABLE_COLUMNS, write_study
+    from cwjax.studies._outputs import GRADIENT_COLUMNS
+
+    res = _synthetic_result(PaperLayout.quick(), seeds=(0,))
+    n = len(res.scenarios)
+    grads = np.stack([0.01 * np.arange(n), -2.0 - np.arange(n)], axis=1)
+    grads[0, 0] = np.nan  # U = 0: d/dU undefined
+    res = dataclasses.replace(res, gradients=grads)
+    write_study(res, tmp_path, figures=False)
+    with open(tmp_path / "tables.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert list(rows[0]) == list(TABLE_COLUMNS) + list(GRADIENT_COLUMNS)
+    assert rows[0][GRADIENT_COLUMNS[0]] == "nan"
+    assert float(rows[3][GRADIENT_COLUMNS[0]]) == pytest.approx(0.03)
+    assert float(rows[3][GRADIENT_COLUMNS[1]]) == pytest.approx(-5.0)
+    ds = xr.open_dataset(tmp_path / "paper.nc")
+    np.testing.assert_allclose(ds["d_peak_unloading_d_twist_slope"].values, grads[:, 1])
+    ds.close()
+    report = (tmp_path / "report.md").read_text()
+    assert "Sensitivities of the peak ΔQ/Q" in report
+    assert f"| {res.scenarios[3].label} |" in report and "| 0.03 | -5 |" in report
+    # without gradients the table keeps exactly its columns
+    write_study(dataclasses.replace(res, gradients=None), tmp_path / "plain", figures=False)
+    header = (tmp_path / "plain" / "tables.csv").read_text().splitlines()[0].split(",")
+    assert header == list(TABLE_COLUMNS)
 
 
 # --- --workers (issue 12 §4): checks before any computing, failures named in one line ------

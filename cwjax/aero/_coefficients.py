@@ -1,6 +1,6 @@
 """Mean aerodynamic force coefficients as smooth functions of yaw, and quasi-steady loads.
 
-Quasi-steady load (paper-method §3, first term of Eq. 3 evaluated at the instantaneous wind):
+Quasi-steady load (docs/method.md §3, first term of Eq. 3 evaluated at the instantaneous wind):
 `F = ½ ρ A C_F(β) U_R²`, `U_R² = u² + V²`, `β = atan2(u, V)`; the rolling moment carries the
 extra reference length: `M = ½ ρ A l C_M(β) U_R²`.
 
@@ -278,7 +278,7 @@ def quasi_steady_side_force(coefficients, wind_speed, train_speed, air_density=1
 
     **Arguments**: `coefficients` (`AeroCoefficients`); `wind_speed` u [m/s] (normal to the
     track, any shape); `train_speed` V [m/s] > 0; `air_density` ρ [kg/m³].
-    `U_R² = u² + V²`, `β = atan2(u, V)` (paper-method §2–3, Eq. 3 mean term).
+    `U_R² = u² + V²`, `β = atan2(u, V)` (docs/method.md §2–3, Eq. 3 mean term).
     """
     _check_qs(coefficients, wind_speed, train_speed, air_density)
     yaw, q = _qs(coefficients, wind_speed, train_speed, air_density)

@@ -1,7 +1,7 @@
 """Convolution with the Eq. 8 weighting function: exact state-space recursion and FFT.
 
 `y(t) = ∫₀^∞ h(τ) x(t − τ) dτ` with `h(τ) = c² τ e^(−cτ)` is the output of two cascaded
-first-order lags `1/(1 + s/c)²` (paper-method §3). For an input that is linear between the
+first-order lags `1/(1 + s/c)²` (docs/method.md §3). For an input that is linear between the
 samples (first-order hold) the zero-initial-slope recursion below is exact (standard
 exact discretisation of an LTI system, e.g. Franklin, Powell & Workman, *Digital Control of
 Dynamic Systems*, §6.3), so the filter has no time-step error beyond the input's own

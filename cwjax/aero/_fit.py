@@ -53,7 +53,7 @@ class AdmittanceData(eqx.Module):
 
     **Fields**: `yaw` (n_y,) [rad]; `reduced_frequency` (n_y, n_f) [-] `n̄ = n L / U`,
     increasing along each row; `admittance` (n_y, n_f) [-] the squared admittance `X²`
-    (`4 S_F / ((ρ A C_F)² Ū² S_u)`, paper-method §3), > 0; `mask` (n_y, n_f) 1 for data,
+    (`4 S_F / ((ρ A C_F)² Ū² S_u)`, docs/method.md §3), > 0; `mask` (n_y, n_f) 1 for data,
     0 for padding.
     """
 

@@ -1,7 +1,7 @@
-"""Unsteady aerodynamic loads on the car from the wind it sees (paper-method §3).
+"""Unsteady aerodynamic loads on the car from the wind it sees (docs/method.md §3).
 
 Two formulations, both filtered through the Eq. 8 weighting functions (side force and both
-moments with the side-force one, lift with its own; paper-method §3):
+moments with the side-force one, lift with its own; docs/method.md §3):
 
 - `"linear"`, the paper's Eq. 3 at every station:
   `F = ½ ρ A C_F(β̄) Ū_R² + ρ A C_F(β̄) Ū_R ∫₀^∞ h_F(τ) u′(t − τ) dτ`,

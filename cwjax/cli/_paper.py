@@ -44,6 +44,15 @@ def register(subparsers) -> None:
             "default: rigid track (the reference formulation)"
         ),
     )
+    p.add_argument(
+        "--gradients",
+        action="store_true",
+        help=(
+            "also differentiate every run's peak dQ/Q with respect to its mean wind and "
+            "twist slope (reverse-mode autodiff; new columns at the end of tables.csv, a "
+            "table in report.md; about 3x the run time)"
+        ),
+    )
     add_workers_argument(p)
     p.set_defaults(func=run)
 
@@ -63,7 +72,9 @@ def run(args: argparse.Namespace) -> int:
     from ..studies._outputs import failures_text
     from ..vehicle import class365_like, with_track_stiffness
 
-    options = paper_options(quick=args.quick, seeds=args.seeds, seed=args.seed)
+    options = paper_options(
+        quick=args.quick, seeds=args.seeds, seed=args.seed, gradients=args.gradients
+    )
     stage = OutputFolder(args.out, keep_partial=True)  # checked before anything compiles
     t0 = time.perf_counter()
 

@@ -12,3 +12,5 @@ from ._derailment import sliding_mean as sliding_mean
 from ._derailment import smooth_peak as smooth_peak
 from ._derailment import unloading_ratio as unloading_ratio
 from ._derailment import window_mean as window_mean
+from ._run import RunMetrics as RunMetrics
+from ._run import run_metrics as run_metrics

@@ -339,7 +339,7 @@ def simulate(vehicle, track, speed, loads=None, *, config: SimulationConfig = _D
     v_conc = float(np.min(np.asarray(speed))) if is_concrete(speed) else None
     duration = run_length / (v_conc if v_conc is not None else config.min_speed)
     if loads is not None and is_concrete(loads.times):
-        covered = float(loads.times[-1])
+        covered = float(np.asarray(loads.times)[-1])
         if covered < duration * (1.0 - 1e-9):
             raise ValueError(
                 f"loads.times ends at {covered:g} s but the run lasts {duration:g} s "

@@ -22,6 +22,7 @@ from ._paper import PaperOptions as PaperOptions
 from ._paper import PaperResult as PaperResult
 from ._paper import paper_options as paper_options
 from ._paper import paper_study as paper_study
+from ._paper import peak_gradients as peak_gradients
 from ._report import findings as findings
 from ._report import report_markdown as report_markdown
 from ._risk_outputs import RISK_COLUMNS as RISK_COLUMNS

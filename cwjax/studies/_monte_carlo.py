@@ -276,6 +276,11 @@ class Peaks(eqx.Module):
 
 
 PEAK_FIELDS = tuple(f.name for f in dataclasses.fields(Peaks))
+#: `RunMetrics` names of the `Peaks` fields that are spelled differently there
+_METRIC_OF = {
+    "peak_unloading": "peak_unloading_ratio",
+    "peak_flange_climb": "peak_flange_climb_ratio",
+}
 
 
 def _field(problem: RiskProblem, key) -> WindField:
@@ -297,7 +302,7 @@ def _one(problem: RiskProblem, key) -> Peaks:
     m = _member(
         problem.vehicle, problem.track, _loads(problem, key), problem.speed, problem.settings
     )
-    return Peaks(**{name: getattr(m, name) for name in PEAK_FIELDS})
+    return Peaks(**{name: getattr(m, _METRIC_OF.get(name, name)) for name in PEAK_FIELDS})
 
 
 def batch_peaks(problem: RiskProblem, keys) -> Peaks:

@@ -31,6 +31,10 @@ TABLE_COLUMNS = (
     "seed",
 )
 
+#: Columns `tables.csv` gains at the end with `gradients` (`PaperResult.gradients`):
+#: d(peak ΔQ/Q)/d(mean wind) [1/(m/s)] and d(peak ΔQ/Q)/d(twist slope) [-].
+GRADIENT_COLUMNS = ("d_peak_unloading_d_mean_wind_per_m_s", "d_peak_unloading_d_twist_slope")
+
 WHEEL_LABELS = tuple(f"ws{w}{side}" for w in range(1, 5) for side in ("L", "R"))
 
 
@@ -40,10 +44,14 @@ def _num(x, digits=6):
 
 
 def table_rows(result: PaperResult) -> list[dict]:
-    """One row per run with exactly `TABLE_COLUMNS` (strings; failed runs give "nan")."""
+    """One row per run with exactly `TABLE_COLUMNS` (strings; failed runs give "nan"),
+    plus `GRADIENT_COLUMNS` when the study computed gradients."""
     m = result.metrics
     rows = []
     for i, s in enumerate(result.scenarios):
+        grads = {}
+        if result.gradients is not None:
+            grads = {c: _num(g) for c, g in zip(GRADIENT_COLUMNS, result.gradients[i], strict=True)}
         rows.append(
             {
                 "scenario": s.scenario,
@@ -53,13 +61,19 @@ def table_rows(result: PaperResult) -> list[dict]:
                 "speed_mph": _num(s.speed_mph, 4),
                 "mean_wind_m_s": _num(s.mean_wind),
                 "twist": s.twist_label,
-                "peak_unloading_ratio": _num(m.peak_unloading[i]),
+                "peak_unloading_ratio": _num(m.peak_unloading_ratio[i]),
                 "unloading_full_length_m": _num(m.full_unloading_length[i]),
-                "peak_flange_climb_ratio": _num(m.peak_flange_climb[i]),
+                "peak_flange_climb_ratio": _num(m.peak_flange_climb_ratio[i]),
                 "seed": str(s.seed),
+                **grads,
             }
         )
     return rows
+
+
+def table_columns(result: PaperResult) -> tuple:
+    """The columns of `tables.csv` for `result` (`TABLE_COLUMNS`, then the gradients)."""
+    return TABLE_COLUMNS + (GRADIENT_COLUMNS if result.gradients is not None else ())
 
 
 def _layout_text(result: PaperResult) -> str:
@@ -124,7 +138,7 @@ def study_dataset(result: PaperResult) -> xr.Dataset:
             "aerodynamic rolling moment about the track centre at rail level",
         ),
         "car_roll": var(("case", "distance"), m.car_roll, "rad", "car-body roll to the track"),
-        "peak_unloading_ratio": var(("case",), m.peak_unloading, "1", "peak dQ/Q (2 m mean)"),
+        "peak_unloading_ratio": var(("case",), m.peak_unloading_ratio, "1", "peak dQ/Q (2 m mean)"),
         "peak_unloading_at": var(
             ("case",), m.peak_unloading_at, "m", "wheel position of peak dQ/Q"
         ),
@@ -136,7 +150,9 @@ def study_dataset(result: PaperResult) -> xr.Dataset:
         "unloading_full_length": var(
             ("case",), m.full_unloading_length, "m", "longest distance with dQ/Q >= 1"
         ),
-        "peak_flange_climb_ratio": var(("case",), m.peak_flange_climb, "1", "peak Y/Q (2 m mean)"),
+        "peak_flange_climb_ratio": var(
+            ("case",), m.peak_flange_climb_ratio, "1", "peak Y/Q (2 m mean)"
+        ),
         "peak_flange_climb_at": var(
             ("case",), m.peak_flange_climb_at, "m", "wheel position of peak Y/Q"
         ),
@@ -158,6 +174,14 @@ def study_dataset(result: PaperResult) -> xr.Dataset:
         ),
         "wheel_offset": var(("wheel",), m.wheel_offset[0], "m", "wheel position - body centre"),
     }
+    if result.gradients is not None:
+        g = np.asarray(result.gradients, float)
+        data_vars["d_peak_unloading_d_mean_wind"] = var(
+            ("case",), g[:, 0], "s/m", "d(peak dQ/Q)/d(mean wind), autodiff"
+        )
+        data_vars["d_peak_unloading_d_twist_slope"] = var(
+            ("case",), g[:, 1], "1", "d(peak dQ/Q)/d(twist slope 1/N), autodiff"
+        )
     coords = {
         "case": ("case", np.arange(len(sc)), {"long_name": "run index"}),
         "distance": ("distance", dist, {"units": "m", "long_name": "car-body centre position"}),
@@ -192,7 +216,7 @@ def write_tables(result: PaperResult, out: str | os.PathLike) -> list[Path]:
     """Write `tables.csv`, `paper.nc` and `failures.csv` atomically into `out`."""
     out = Path(out)
     paths = [
-        write_csv(out / "tables.csv", table_rows(result), TABLE_COLUMNS),
+        write_csv(out / "tables.csv", table_rows(result), table_columns(result)),
         write_netcdf(study_dataset(result), out / "paper.nc"),
     ]
     fail_cols = ("run", "label", "case", "distance_reached", "reason")

@@ -1,6 +1,6 @@
 """The paper's study end to end: scenarios → winds → loads → one compiled run each → results.
 
-`paper_study(options)` runs Baker et al.'s matrix (paper-method §4): the constant turbulent
+`paper_study(options)` runs Baker et al.'s matrix (docs/method.md §4): the constant turbulent
 cross wind for cases A, B, C × U = 0, 10, 15, 22 m/s × twists 1:126, 1:91 (24 runs) and the
 sudden cross wind (shelter exit) for case A, 1:126, U = 0, 10, 15, 22 m/s, both twist signs
 (8 runs). Every run is one call of the same jitted `run_one` (one compile per process for
@@ -28,15 +28,30 @@ import numpy as np
 
 from .._checks import check_range
 from ..aero import class365_leading_car
+from ..pipeline import RunParams, RunSpec, run
 from ..solve import failure_report
 from ..vehicle import class365_like
 from ._compile_cache import enable_compile_cache
 from ._pool import Workers, check_workers
 from ._scenarios import PaperLayout, Scenario, paper_scenarios, scenario_track
 from ._sweep import RunMetrics, run_one, settings_for
-from ._winds import loads_at_distance, run_timing, scenario_loads, study_field
+from ._winds import (
+    loads_at_distance,
+    run_timing,
+    scenario_loads,
+    scenario_params,
+    scenario_spec,
+    study_field,
+)
 
-__all__ = ["PaperOptions", "PaperResult", "paper_study", "paper_options", "prepare_runs"]
+__all__ = [
+    "PaperOptions",
+    "PaperResult",
+    "paper_study",
+    "paper_options",
+    "prepare_runs",
+    "peak_gradients",
+]
 
 
 class PaperOptions(eqx.Module):
@@ -46,7 +61,9 @@ class PaperOptions(eqx.Module):
     winds [m/s] of the constant-wind runs; `twists` ratios N (1:N); `sudden_winds` [m/s]
     (empty: no sudden runs); `sudden_case`, `sudden_twist`; `seeds` tuple of ints;
     `single_batch`: kept for old callers, no effect (every run is compiled once and run on
-    its own since issue 12).
+    its own since issue 12); `gradients`: also differentiate every run's peak ΔQ/Q with
+    respect to its mean wind and twist slope (`peak_gradients`; about 3× the cost of the
+    run, plus one compile per scenario kind and curve hand).
     """
 
     layout: PaperLayout = eqx.field(static=True, default_factory=PaperLayout)
@@ -59,6 +76,7 @@ class PaperOptions(eqx.Module):
     seeds: tuple = eqx.field(static=True, default=(0,))
     single_batch: bool = eqx.field(static=True, default=False)
     quick: bool = eqx.field(static=True, default=False)
+    gradients: bool = eqx.field(static=True, default=False)
 
     def scenarios(self, seed: int) -> list[Scenario]:
         return paper_scenarios(
@@ -72,7 +90,9 @@ class PaperOptions(eqx.Module):
         )
 
 
-def paper_options(*, quick: bool = False, seeds: int = 1, seed: int = 0) -> PaperOptions:
+def paper_options(
+    *, quick: bool = False, seeds: int = 1, seed: int = 0, gradients: bool = False
+) -> PaperOptions:
     """Default options: the full study, or `quick` (cases A and C, U = 0 and 22 m/s, twist
     1:126, sudden wind at 22 m/s, on `PaperLayout.quick()`, one batch); `seeds` realisations
     starting at `seed` (seeds `seed, seed + 1, …`)."""
@@ -89,8 +109,9 @@ def paper_options(*, quick: bool = False, seeds: int = 1, seed: int = 0) -> Pape
             seeds=seed_list,
             single_batch=True,
             quick=True,
+            gradients=gradients,
         )
-    return PaperOptions(seeds=seed_list)
+    return PaperOptions(seeds=seed_list, gradients=gradients)
 
 
 @dataclasses.dataclass
@@ -115,6 +136,7 @@ class PaperResult:
     timings: dict
     timing: object
     track_model: str = "rigid track (Hertz contact alone)"
+    gradients: np.ndarray | None = None
 
     @property
     def distance(self) -> np.ndarray:
@@ -161,12 +183,43 @@ def _duration(timing, scenario) -> float:
     return (timing.end - timing.start) / scenario.speed
 
 
-def _paper_run(payload) -> RunMetrics:
+GRADIENT_NAMES = ("mean_wind", "twist_slope")
+
+
+@eqx.filter_jit
+def _peak_gradient(spec: RunSpec, params: RunParams, x):
+    def peak(x):
+        q = params.replace(**dict(zip(GRADIENT_NAMES, x, strict=True)))
+        return run(spec, q).peak_unloading_ratio
+
+    return jax.grad(peak)(x)
+
+
+def peak_gradients(spec: RunSpec, params: RunParams) -> np.ndarray:
+    """(2,) d(peak ΔQ/Q)/d(mean wind) [1/(m/s)] and d(peak ΔQ/Q)/d(twist slope) [-] of one
+    run by reverse-mode autodiff of `cwjax.run` — wind field, loads, track and solve — at
+    the run's parameters (with the study's adaptive step: the derivative of the computed
+    solution, step-size decisions included). The peak is the 2 m-mean maximum, so this is
+    the derivative at the peak's sample and wheel. At U = 0 the field is masked to zero
+    (`cwjax.pipeline.wind_field`), so d/dU is not defined there: NaN."""
+    x = jnp.stack([params.mean_wind, params.twist_slope])
+    g = np.asarray(jax.block_until_ready(_peak_gradient(spec, params, x)), float)
+    if float(params.mean_wind) <= 0.0:
+        g[0] = np.nan
+    return g
+
+
+def _paper_run(payload):
     """One run of the study (a unit of `Workers.map`): `(vehicle, track, loads, speed,
-    settings)` → its `RunMetrics` as NumPy with a leading axis of 1."""
-    vehicle, track, loads, speed, settings = payload
+    settings, grad_job)` → `(RunMetrics as NumPy with a leading axis of 1, gradients)`;
+    `grad_job` is `(spec, params)` for `peak_gradients`, or `None` (gradients `None`)."""
+    vehicle, track, loads, speed, settings, grad_job = payload
     out = jax.block_until_ready(run_one(vehicle, track, loads, speed, settings))
-    return jax.tree.map(lambda x: np.asarray(x)[None], out)
+    out = jax.tree.map(lambda x: np.asarray(x)[None], out)
+    grads = None
+    if grad_job is not None:
+        grads = peak_gradients(*grad_job) if bool(out.ok[0]) else np.full(2, np.nan)
+    return out, grads
 
 
 def _concat(results: list[RunMetrics]) -> RunMetrics:
@@ -238,6 +291,7 @@ def paper_study(
     )
     timings: dict = {"fields": 0.0, "loads": 0.0, "batches": []}
     all_scen, all_metrics, all_side, all_roll, failures = [], [], [], [], []
+    all_grads: list = []
     result = None
     enable_compile_cache()
     with Workers(workers) as pool:
@@ -253,7 +307,8 @@ def paper_study(
             t0 = time.perf_counter()
             done = [0]
 
-            def finished(i, out, seed=seed, scenarios=scenarios, t0=t0, done=done):
+            def finished(i, res, seed=seed, scenarios=scenarios, t0=t0, done=done):
+                out = res[0]
                 done[0] += 1
                 say(
                     f"{scenarios[i].label} done ({done[0]}/{len(scenarios)}, "
@@ -263,16 +318,26 @@ def paper_study(
             msg = f"seed {seed}: solving {len(scenarios)} runs on {pool.n} worker(s)"
             say(msg + " (the first run of every worker compiles)")
             with _Heartbeat(progress, msg):
-                outs = pool.map(
+                results = pool.map(
                     _paper_run,
                     [
-                        (vehicle, tracks[i], loads[i], jnp.asarray(s.speed, float), settings)
+                        (
+                            vehicle,
+                            tracks[i],
+                            loads[i],
+                            jnp.asarray(s.speed, float),
+                            settings,
+                            _grad_job(options, s, layout, timing, vehicle, coefficients),
+                        )
                         for i, s in enumerate(scenarios)
                     ],
                     [f"run {s.label}" for s in scenarios],
                     order=order,
                     on_result=finished,
                 )
+            outs = [r[0] for r in results]
+            if options.gradients:
+                all_grads.extend(r[1] for r in results)
             dt = time.perf_counter() - t0
             kinds = "+".join(sorted({s.scenario for s in scenarios}))
             timings["batches"].append(
@@ -317,11 +382,19 @@ def paper_study(
                 timings=dict(timings),
                 timing=timing,
                 track_model=_track_model(vehicle),
+                gradients=np.stack(all_grads) if options.gradients else None,
             )
             if on_seed is not None:
                 on_seed(result)
     say(f"paper study finished in {time.perf_counter() - t_start:.1f} s, {len(failures)} failed")
     return result
+
+
+def _grad_job(options, s, layout, timing, vehicle, coefficients):
+    """`(spec, params)` of run `s` for `peak_gradients`, or `None` without `gradients`."""
+    if not options.gradients:
+        return None
+    return scenario_spec(s, layout, timing), scenario_params(s, vehicle, coefficients)
 
 
 def _mask_failed(m: RunMetrics) -> RunMetrics:
@@ -331,10 +404,10 @@ def _mask_failed(m: RunMetrics) -> RunMetrics:
         return m
     fields = {}
     for name in (
-        "peak_unloading",
+        "peak_unloading_ratio",
         "peak_unloading_at",
         "full_unloading_length",
-        "peak_flange_climb",
+        "peak_flange_climb_ratio",
         "peak_flange_climb_at",
     ):
         v = np.array(getattr(m, name), dtype=float)

@@ -3,7 +3,7 @@
 Layout of the tables follows the paper (rows: mean wind; columns: case × twist). A peak of
 ΔQ/Q that reaches 1 is written like the paper, "1 (2.0 m)", with the distance of full
 unloading. With several seeds every cell is the mean over seeds ± one standard deviation
-(the CSV keeps every seed). Each qualitative finding of paper-method §5 is checked with a
+(the CSV keeps every seed). Each qualitative finding of docs/method.md §5 is checked with a
 stated, mechanical rule (`yes`/`no`, or `n/a` when the run matrix lacks the runs) and the
 numbers behind it; the rules are written next to each result.
 """
@@ -16,6 +16,9 @@ from ._outputs import WHEEL_LABELS, failures_text
 from ._paper import PaperResult
 
 __all__ = ["report_markdown", "findings"]
+
+#: `RunMetrics` fields of the peak ratios the findings compare
+_DQ, _YQ = "peak_unloading_ratio", "peak_flange_climb_ratio"
 
 
 def _select(result: PaperResult, **match):
@@ -38,7 +41,7 @@ def _mean(result, name, **match) -> float:
 
 
 def _cell(result, **match) -> str:
-    dq = _values(result, "peak_unloading", **match)
+    dq = _values(result, _DQ, **match)
     if dq.size == 0:
         return "–"
     if np.any(np.isnan(dq)):
@@ -53,7 +56,7 @@ def _cell(result, **match) -> str:
 
 
 def _yq_cell(result, **match) -> str:
-    v = _values(result, "peak_flange_climb", **match)
+    v = _values(result, _YQ, **match)
     if v.size == 0:
         return "–"
     if np.any(np.isnan(v)):
@@ -79,9 +82,9 @@ def _sudden_rows(result):
     rows = []
     for u in opt.sudden_winds:
         base = dict(case=opt.sudden_case, mean_wind=u, twist_ratio=opt.sudden_twist)
-        const = _mean(result, "peak_unloading", scenario="constant", **base)
-        plus = _mean(result, "peak_unloading", scenario="sudden", twist_sign=1, **base)
-        minus = _mean(result, "peak_unloading", scenario="sudden", twist_sign=-1, **base)
+        const = _mean(result, _DQ, scenario="constant", **base)
+        plus = _mean(result, _DQ, scenario="sudden", twist_sign=1, **base)
+        minus = _mean(result, _DQ, scenario="sudden", twist_sign=-1, **base)
         sign = 1 if not plus < minus else -1
         worse = max(plus, minus) if not (np.isnan(plus) or np.isnan(minus)) else float("nan")
         full_c = _mean(result, "full_unloading_length", scenario="constant", **base)
@@ -96,8 +99,8 @@ def _sudden_rows(result):
                 sign=sign,
                 full_c=full_c,
                 full_s=full_s,
-                yq_c=_mean(result, "peak_flange_climb", scenario="constant", **base),
-                yq_s=_mean(result, "peak_flange_climb", scenario="sudden", twist_sign=sign, **base),
+                yq_c=_mean(result, _YQ, scenario="constant", **base),
+                yq_s=_mean(result, _YQ, scenario="sudden", twist_sign=sign, **base),
             )
         )
     return rows
@@ -159,10 +162,7 @@ def findings(result: PaperResult) -> list[dict]:
     if len(winds) > 1:
         inc, tot, txt = 0, 0, []
         for c, n in pairs:
-            v = [
-                _mean(result, "peak_unloading", case=c, twist_ratio=n, mean_wind=u, **const)
-                for u in winds
-            ]
+            v = [_mean(result, _DQ, case=c, twist_ratio=n, mean_wind=u, **const) for u in winds]
             tot += len(v) - 1
             inc += sum(b >= a - 1e-9 for a, b in zip(v[:-1], v[1:], strict=True))
             txt.append(f"{c} 1:{n:.0f}: " + " → ".join(f"{x:.3f}" for x in v))
@@ -177,13 +177,13 @@ def findings(result: PaperResult) -> list[dict]:
     # 2. ΔQ/Q reacts far more to wind than Y/Q
     if len(winds) > 1:
         ddq = [
-            _mean(result, "peak_unloading", case=c, twist_ratio=n, mean_wind=winds[-1], **const)
-            - _mean(result, "peak_unloading", case=c, twist_ratio=n, mean_wind=winds[0], **const)
+            _mean(result, _DQ, case=c, twist_ratio=n, mean_wind=winds[-1], **const)
+            - _mean(result, _DQ, case=c, twist_ratio=n, mean_wind=winds[0], **const)
             for c, n in pairs
         ]
         dyq = [
-            _mean(result, "peak_flange_climb", case=c, twist_ratio=n, mean_wind=winds[-1], **const)
-            - _mean(result, "peak_flange_climb", case=c, twist_ratio=n, mean_wind=winds[0], **const)
+            _mean(result, _YQ, case=c, twist_ratio=n, mean_wind=winds[-1], **const)
+            - _mean(result, _YQ, case=c, twist_ratio=n, mean_wind=winds[0], **const)
             for c, n in pairs
         ]
         add(
@@ -193,8 +193,8 @@ def findings(result: PaperResult) -> list[dict]:
             f"mean rise ΔQ/Q {np.mean(ddq):+.3f}, Y/Q {np.mean(dyq):+.3f}",
         )
     # 3. roll-over governs
-    dq = np.asarray(result.metrics.peak_unloading, float)
-    yq = np.asarray(result.metrics.peak_flange_climb, float)
+    dq = np.asarray(result.metrics.peak_unloading_ratio, float)
+    yq = np.asarray(result.metrics.peak_flange_climb_ratio, float)
     good = ~np.isnan(dq)
     share = np.mean(dq[good] / 1.0 >= yq[good] / 1.2) if good.any() else float("nan")
     add(
@@ -211,12 +211,10 @@ def findings(result: PaperResult) -> list[dict]:
         for u in winds:
             for n in opt.twists:
                 d = max(
-                    _mean(result, "peak_unloading", case=c, twist_ratio=n, mean_wind=u, **const)
-                    for c in defi
+                    _mean(result, _DQ, case=c, twist_ratio=n, mean_wind=u, **const) for c in defi
                 )
                 e = max(
-                    _mean(result, "peak_unloading", case=c, twist_ratio=n, mean_wind=u, **const)
-                    for c in exc
+                    _mean(result, _DQ, case=c, twist_ratio=n, mean_wind=u, **const) for c in exc
                 )
                 cmp.append(d > e)
                 txt.append(f"U={u:g} 1:{n:.0f}: {d:.3f} vs {e:.3f}")
@@ -235,14 +233,10 @@ def findings(result: PaperResult) -> list[dict]:
         cmp, txt = [], []
         for c in opt.cases:
             for u in winds:
-                a = _mean(result, "peak_unloading", case=c, twist_ratio=lo_n, mean_wind=u, **const)
-                b = _mean(result, "peak_unloading", case=c, twist_ratio=hi_n, mean_wind=u, **const)
-                ya = _mean(
-                    result, "peak_flange_climb", case=c, twist_ratio=lo_n, mean_wind=u, **const
-                )
-                yb = _mean(
-                    result, "peak_flange_climb", case=c, twist_ratio=hi_n, mean_wind=u, **const
-                )
+                a = _mean(result, _DQ, case=c, twist_ratio=lo_n, mean_wind=u, **const)
+                b = _mean(result, _DQ, case=c, twist_ratio=hi_n, mean_wind=u, **const)
+                ya = _mean(result, _YQ, case=c, twist_ratio=lo_n, mean_wind=u, **const)
+                yb = _mean(result, _YQ, case=c, twist_ratio=hi_n, mean_wind=u, **const)
                 cmp.append(b >= a - 1e-9 and yb >= ya - 1e-9)
                 txt.append(f"{c} U={u:g}: ΔQ/Q {a:.3f}→{b:.3f}, Y/Q {ya:.3f}→{yb:.3f}")
         add(
@@ -260,7 +254,7 @@ def findings(result: PaperResult) -> list[dict]:
             i = _select(result, case=c, twist_ratio=opt.twists[0], mean_wind=u, **const)
             if i.size:
                 med, sd = _quiet_level(result, i[0])
-                lv.append((c, u, med, sd, float(result.metrics.peak_unloading[i[0]])))
+                lv.append((c, u, med, sd, float(result.metrics.peak_unloading_ratio[i[0]])))
     rises = all(b[2] >= a[2] - 1e-9 for a, b in zip(lv[:-1], lv[1:], strict=True) if a[0] == b[0])
     above = all(p > m for _, _, m, _, p in lv)
     add(
@@ -287,14 +281,10 @@ def findings(result: PaperResult) -> list[dict]:
         cmp, txt = [], []
         for u in winds:
             for n in opt.twists:
-                ya = _mean(
-                    result, "peak_flange_climb", case="A", twist_ratio=n, mean_wind=u, **const
-                )
-                yc = _mean(
-                    result, "peak_flange_climb", case="C", twist_ratio=n, mean_wind=u, **const
-                )
-                da = _mean(result, "peak_unloading", case="A", twist_ratio=n, mean_wind=u, **const)
-                dc = _mean(result, "peak_unloading", case="C", twist_ratio=n, mean_wind=u, **const)
+                ya = _mean(result, _YQ, case="A", twist_ratio=n, mean_wind=u, **const)
+                yc = _mean(result, _YQ, case="C", twist_ratio=n, mean_wind=u, **const)
+                da = _mean(result, _DQ, case="A", twist_ratio=n, mean_wind=u, **const)
+                dc = _mean(result, _DQ, case="C", twist_ratio=n, mean_wind=u, **const)
                 cmp.append(ya < yc and da > dc)
                 txt.append(
                     f"U={u:g} 1:{n:.0f}: Y/Q C {yc:.3f} → A {ya:.3f}, ΔQ/Q C {dc:.3f} → A {da:.3f}"
@@ -348,11 +338,34 @@ def _peaks_table(result) -> list[str]:
             lines.append(f"| {s.label} | failed at {float(m.distance_reached[i]):.1f} m |||||||")
             continue
         lines.append(
-            f"| {s.label} | {float(m.peak_unloading[i]):.3f} | "
+            f"| {s.label} | {float(m.peak_unloading_ratio[i]):.3f} | "
             f"{WHEEL_LABELS[int(m.peak_unloading_wheel[i])]} | {float(m.peak_unloading_at[i]):.1f} "
-            f"| {float(m.full_unloading_length[i]):.1f} | {float(m.peak_flange_climb[i]):.3f} | "
+            f"| {float(m.full_unloading_length[i]):.1f} | "
+            f"{float(m.peak_flange_climb_ratio[i]):.3f} | "
             f"{WHEEL_LABELS[int(m.peak_flange_climb_wheel[i])]} | "
             f"{float(m.peak_flange_climb_at[i]):.1f} | {int(m.num_steps[i])} |"
+        )
+    return lines + [""]
+
+
+def _gradient_table(result: PaperResult) -> list[str]:
+    """Per-run autodiff gradients of the peak ΔQ/Q (only when the study computed them)."""
+    if result.gradients is None:
+        return []
+    lines = [
+        "### Sensitivities of the peak ΔQ/Q (reverse-mode autodiff through the whole run)",
+        "",
+        "d/dU: per m/s of mean wind (not defined at U = 0, where the turbulence vanishes); "
+        "d/ds: per unit twist slope s = ±1/N (a change of 1:126 → 1:91 is Δs ≈ 0.0031).",
+        "",
+        "| run | peak ΔQ/Q | d/dU [1/(m/s)] | d/ds [-] |",
+        "|---|---|---|---|",
+    ]
+    m = result.metrics
+    for i, s in enumerate(result.scenarios):
+        g = result.gradients[i]
+        lines.append(
+            f"| {s.label} | {float(m.peak_unloading_ratio[i]):.3f} | {g[0]:.4g} | {g[1]:.4g} |"
         )
     return lines + [""]
 
@@ -386,7 +399,8 @@ def report_markdown(result: PaperResult, layout_text: str, figures=()) -> str:
     lines += _table(result, _cell, "### Table 2 analogue: peak ΔQ/Q, constant cross wind")
     lines += _table(result, _yq_cell, "### Table 3 analogue: peak Y/Q, constant cross wind")
     lines += _sudden_table(result)
-    lines += ["## Findings of the paper (paper-method §5) checked", ""]
+    lines += _gradient_table(result)
+    lines += ["## Findings of the paper (docs/method.md §5) checked", ""]
     lines += ["| finding | rule | holds? | numbers |", "|---|---|---|---|"]
     for f in findings(result):
         lines.append(f"| {f['finding']} | {f['rule']} | **{f['verdict']}** | {f['numbers']} |")

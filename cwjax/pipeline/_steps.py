@@ -1,0 +1,123 @@
+"""The steps of a run, each a pure function of `(spec, params, …)`: track → wind field →
+aerodynamic loads (→ `cwjax.simulate` → `cwjax.metrics.run_metrics`, composed by
+`cwjax.run`).
+
+Each step works on concrete values (a study calls it eagerly, e.g. to share one turbulent
+field between the runs at a mean wind) and inside `jit`/`vmap`/`grad` (the composed run).
+
+- `run_track`: the paper layout (`cwjax.track.curve`: tangent `lead_in`, linear transition,
+  full curve of radius R and applied cant `E = G V²/(g R) − D`, hand `spec.direction`) with
+  two twist faults at `spec.twist_positions`, slopes `spec.twist_pattern × twist_slope`.
+- `wind_field`: the turbulent field `U + u'` on `spec.field_positions` for the run's key
+  (`cwjax.wind.simulate_field`: Kaimal, Davenport, Deodatis), or `None` for a steady
+  wind. At U = 0 the field is identically 0 (no wind, no turbulence); it is synthesised at
+  U = 1 m/s and masked, so that the trace never divides by a zero mean wind (the derivative
+  at U = 0 is then 0 from the field, one-sided from above in reality).
+- `aero_loads`: the wind seen by the moving car at `spec.stations` (faded in from the
+  onset, or released at the shelter exit) turned into `AeroLoads` by
+  `cwjax.aero.unsteady_loads` on `spec.load_times`.
+"""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+import numpy as np
+
+from .._checks import is_concrete
+from ..aero import AeroLoads, unsteady_loads
+from ..track import Track, curve, twist_faults, with_twist_faults
+from ..wind import ShelterExit, UniformWind, WindField, WithOnset, seen_by_train, simulate_field
+from ._layout import twist_places
+from ._params import RunParams
+from ._spec import RunSpec
+
+__all__ = ["layout_track", "run_track", "wind_field", "exposed_wind", "aero_loads"]
+
+
+def layout_track(layout, scenario: str, direction: str, radius, applied_cant, twist_slope):
+    """The `Track` of a run on `layout` (module docstring): curve of `radius` [m] and
+    `applied_cant` [m] of hand `direction`, twist faults of `scenario` (`RunSpec.
+    twist_positions`, `twist_pattern`) with first slope `twist_slope` [m/m]."""
+    track = curve(
+        radius,
+        applied_cant,
+        length=layout.length,
+        transition=layout.transition,
+        lead_in=layout.lead_in,
+        direction=direction,
+    )
+    positions, pattern = twist_places(layout, scenario)
+    slope = jnp.asarray(twist_slope, dtype=float)
+    faults = twist_faults(
+        jnp.asarray(positions, dtype=float),
+        slope=jnp.stack([pattern[0] * slope, pattern[1] * slope]),
+        length=layout.twist_length,
+        dwell=layout.twist_dwell,
+        recovery=layout.twist_recovery,
+        blend=layout.twist_blend,
+    )
+    return with_twist_faults(track, faults)
+
+
+def run_track(spec: RunSpec, p: RunParams) -> Track:
+    """The `Track` of the run (`layout_track` of the spec and the params)."""
+    return layout_track(
+        spec.layout, spec.scenario, spec.direction, p.radius, p.applied_cant, p.twist_slope
+    )
+
+
+def wind_field(spec: RunSpec, p: RunParams) -> WindField | None:
+    """The turbulent field of the run, or `None` for `spec.wind == "steady"`."""
+    if spec.wind == "steady":
+        return None
+    lay = spec.layout
+    u = jnp.asarray(p.mean_wind, dtype=float)
+    calm = u <= 0.0
+    u_safe = jnp.where(calm, 1.0, u)
+    field = simulate_field(
+        p.prng_key,
+        spec.field_positions,
+        spec.field_duration,
+        lay.wind_dt,
+        u_safe,
+        max_frequency=lay.max_frequency,
+    )
+    return WindField(
+        field.positions,
+        field.times,
+        jnp.where(calm, 0.0, field.u),
+        jnp.where(calm, 0.0, field.mean_speed),
+    )
+
+
+def exposed_wind(spec: RunSpec, p: RunParams, field):
+    """The wind of the run as an `AbstractWind`: `field` (or the steady mean wind) faded in
+    from the onset (constant) or released at the shelter exit (sudden)."""
+    if field is None and spec.wind == "turbulent":
+        # a turbulent run without a field is a calm one (the study skips the field at U = 0)
+        if not (is_concrete(p.mean_wind) and np.all(np.asarray(p.mean_wind) == 0.0)):
+            raise ValueError(
+                "field = None for a turbulent wind with mean_wind != 0; allowed: the "
+                "field of `wind_field(spec, params)` (None only for U = 0 or a steady wind)"
+            )
+        base = UniformWind(0.0)
+    elif field is None:
+        base = UniformWind(p.mean_wind)
+    else:
+        base = field
+    if spec.scenario == "constant":
+        return WithOnset(base, spec.layout.onset, spec.layout.onset_length)
+    return ShelterExit(base, spec.shelter_end, spec.layout.shelter_transition)
+
+
+def aero_loads(spec: RunSpec, p: RunParams, field) -> AeroLoads:
+    """`AeroLoads` of the run on `spec.load_times` (clock 0 at the run start; the car's
+    front end at `spec.nose_start + V t`), from `field` (`wind_field`'s result)."""
+    seen = seen_by_train(
+        exposed_wind(spec, p, field),
+        p.speed,
+        spec.nose_start,
+        times=jnp.asarray(spec.load_times),
+        stations=jnp.asarray(spec.stations),
+    )
+    return unsteady_loads(p.coefficients, seen)
