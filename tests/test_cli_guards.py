@@ -300,6 +300,7 @@ def test_every_option_shows_its_default(command):
         a.option_strings[-1]
         for a in p._actions
         if a.option_strings
+        and a.help is not argparse.SUPPRESS  # old spellings, hidden
         and a.nargs != 0  # flags (store_true, --help) are off unless given
         and "default" not in formatter._get_help_string(a).lower()
     ]
@@ -314,7 +315,163 @@ def test_help_shows_defaults_as_typed(capsys):
     with pytest.raises(SystemExit):
         main(["risk", "--help"])
     text = " ".join(capsys.readouterr().out.split())
-    assert "(default: 126)" in text and "comma-separated (default: 10,15,20,25)" in text
+    assert "(default: 126)" in text and "space-separated (default: 10 15 20 25)" in text
+
+
+# -- one spelling per quantity, lists space-separated, cwjax-out/<command> ------------------
+
+
+def _subparsers():
+    parser = build_parser()
+    return next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices
+
+
+def _visible_options(p):
+    return {
+        s: a
+        for a in p._actions
+        if a.help is not argparse.SUPPRESS
+        for s in a.option_strings
+        if s.startswith("--")
+    }
+
+
+def test_a_flag_means_the_same_in_every_command():
+    """A flag spelled the same in two commands takes the same kind of value (one value or a
+    list, the same type), so `--seeds 3` cannot be a count here and a seed there."""
+    seen = {}
+    for command, p in _subparsers().items():
+        for flag, a in _visible_options(p).items():
+            kind = (a.nargs, getattr(a.type, "__name__", a.type), type(a).__name__)
+            seen.setdefault(flag, {}).setdefault(kind, []).append(command)
+    differ = {flag: kinds for flag, kinds in seen.items() if len(kinds) > 1}
+    assert differ == {}
+
+
+#: old spellings of one quantity, each kept as a hidden deprecated alias of the current one
+OLD_SPELLINGS = [
+    ("sensitivity", ["--mean-wind", "15"], ["--mean-wind-m-s", "15"]),
+    ("sensitivity", ["--mc-seeds", "4"], ["--mc-samples", "4"]),
+    ("cwc", ["--no-figure"], ["--no-figures"]),
+    ("risk", ["--twist", "91"], ["--twist-ratio", "91"]),
+    ("paper", ["--seeds", "3"], ["--samples", "3"]),
+    ("wind", ["--seed", "3", "4"], ["--seeds", "3", "4"]),
+]
+
+
+@pytest.mark.parametrize(("command", "old", "new"), OLD_SPELLINGS)
+def test_old_spelling_is_a_hidden_deprecated_alias(command, old, new, capsys):
+    parser = build_parser()
+    assert vars(parser.parse_args([command, *old])) == vars(parser.parse_args([command, *new]))
+    err = capsys.readouterr().err
+    assert err == f"cwjax {command}: note: {old[0]} is deprecated, use {new[0]} (same meaning)\n"
+    p = _subparsers()[command]
+    assert old[0] not in _visible_options(p) and new[0] in _visible_options(p)
+    assert old[0] not in p.format_help().split()  # not in the help (only the new one)
+
+
+def test_old_spelling_is_never_suggested(capsys):
+    with pytest.raises(SystemExit):
+        main(["sensitivity", "--mean-wnd", "15"])
+    assert "did you mean --mean-wind-m-s?" in capsys.readouterr().err
+
+
+def test_the_shared_quantities_are_spelled_one_way():
+    """The spellings a quantity has across the commands (unit in the name)."""
+    commands = _subparsers()
+    flags = {c: set(_visible_options(p)) for c, p in commands.items()}
+    assert {c for c, f in flags.items() if "--mean-wind-m-s" in f} == {"sensitivity", "wind"}
+    assert {c for c, f in flags.items() if "--twist-ratio" in f} == {"risk", "sensitivity", "track"}
+    assert {c for c, f in flags.items() if "--no-figures" in f} == {
+        "paper",
+        "risk",
+        "sensitivity",
+        "cwc",
+    }
+    assert {c for c, f in flags.items() if "--samples" in f} == {"paper", "risk"}
+    for f in flags.values():  # no second spelling of these anywhere
+        assert not f & {"--mean-wind", "--twist", "--no-figure", "--mc-seeds", "--wind-m-s"}
+
+
+#: every list option: (command, flag, space-separated, comma-separated, the parsed list)
+LISTS = [
+    ("risk", "--winds-m-s", ["10", "15", "20"], ["10,15,20"], [10.0, 15.0, 20.0]),
+    ("loads", "--winds-m-s", ["10", "22"], ["10,22"], [10.0, 22.0]),
+    ("loads", "--speeds-mph", ["40", "70"], ["40,", "70"], [40.0, 70.0]),
+    ("cwc", "--speeds-kmh", ["120", "160"], ["120, 160"], [120.0, 160.0]),
+    ("cwc", "--seeds", ["0", "1", "2"], ["0,1", "2"], [0, 1, 2]),
+    ("wind", "--seeds", ["3", "4"], ["3,4"], [3, 4]),
+]
+
+
+@pytest.mark.parametrize(("command", "flag", "spaces", "commas", "parsed"), LISTS)
+def test_lists_are_space_separated_and_the_comma_form_still_works(
+    command, flag, spaces, commas, parsed
+):
+    parser = build_parser()
+    dest = flag[2:].replace("-", "_")
+    a = getattr(parser.parse_args([command, flag, *spaces]), dest)
+    b = getattr(parser.parse_args([command, flag, *commas]), dest)
+    assert a == b == parsed and all(type(v) is type(parsed[0]) for v in a)
+
+
+def test_every_list_option_takes_several_words():
+    """No option asks for a comma-separated list any more; every list is `nargs="+"`."""
+    for command, p in _subparsers().items():
+        for flag, a in _visible_options(p).items():
+            assert "comma" not in (a.help or ""), (command, flag)
+            if isinstance(a.default, list | tuple):
+                assert a.nargs in ("+", "*"), (command, flag)
+
+
+def test_sensitivity_lists_take_spaces_or_commas():
+    from cwjax.cli._sensitivity import _ladder_steps, _parameters
+
+    parser = build_parser()
+    args = parser.parse_args(["sensitivity", "--parameters", "speed", "mean_wind,twist_slope"])
+    assert _parameters(args.parameters) == ("speed", "mean_wind", "twist_slope")
+    assert _parameters(parser.parse_args(["sensitivity"]).parameters)[:2] == (
+        "mean_wind",
+        "twist_slope",
+    )
+    assert _parameters("speed,car_mass") == ("speed", "car_mass")  # a namespace built by hand
+    args = parser.parse_args(["sensitivity", "--fd-ladder", "1e-3", "1e-4,1e-5"])
+    assert _ladder_steps(args.fd_ladder) == (1e-3, 1e-4, 1e-5)
+    default = _ladder_steps(parser.parse_args(["sensitivity", "--fd-ladder"]).fd_ladder)
+    assert default == _ladder_steps("default") and len(default) > 2
+    assert parser.parse_args(["sensitivity"]).fd_ladder is None  # no ladder unless asked
+
+
+def test_bad_list_item_names_the_flag_and_the_allowed_values(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["risk", "--winds-m-s", "10", "ten"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("usage: cwjax risk ")
+    assert err.splitlines()[-1] == (
+        "cwjax risk: error: argument --winds-m-s: 'ten' is not a number; allowed: mean "
+        "winds in (0, 60] m/s, space-separated, e.g. 10 15 20"
+    )
+    with pytest.raises(SystemExit):
+        main(["cwc", "--seeds", "1.5"])
+    assert "argument --seeds: '1.5' is not an integer; allowed: integer seeds ≥ 0" in (
+        capsys.readouterr().err
+    )
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_default_output_folder_is_cwjax_out_command(command):
+    assert build_parser().parse_args([command]).out == f"cwjax-out/{command}"
+
+
+def test_default_output_folder_is_used(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["track", "--case", "A", "--length-m", "205", "--spacing-m", "5"]) == 0
+    assert sorted(p.name for p in (tmp_path / "cwjax-out" / "track").iterdir()) == [
+        "track_A.csv",
+        "track_A.png",
+    ]
+    assert sorted(p.name for p in (tmp_path / "cwjax-out").iterdir()) == ["track"]
 
 
 # -- physical sanity guards ------------------------------------------------------------------
@@ -345,7 +502,20 @@ def test_help_shows_defaults_as_typed(capsys):
         (["track", "--length-m", "200"], "--length-m = 200 m; allowed: [205, 100000] m"),
         (["sensitivity", "--twist-ratio", "-126"], "--twist-ratio = -126; allowed: N ≥ 10"),
         (["sensitivity", "--speed-mph", "1000"], "--speed-mph = 1000 mph; allowed: [11.18, "),
-        (["risk", "--twist", "5"], "--twist = 5; allowed: N ≥ 10"),
+        (["risk", "--twist-ratio", "5"], "--twist-ratio = 5; allowed: N ≥ 10"),
+        (["risk", "--winds-m-s", "10", "0"], "--winds-m-s contains 0 m/s; allowed: (0, 60] m/s"),
+        (["risk", "--winds-m-s", "15", "15"], "--winds-m-s = 15 15 m/s repeats a value"),
+        (
+            ["sensitivity", "--mean-wind-m-s", "70"],
+            "--mean-wind-m-s = 70 m/s; allowed: (0, 60] m/s",
+        ),
+        (
+            ["sensitivity", "--parameters", "speed", "mean_wnd"],
+            "--parameters contains 'mean_wnd' (did you mean mean_wind?); allowed: all or",
+        ),
+        (["sensitivity", "--mc-samples", "-1"], "--mc-samples = -1; allowed: an integer ≥ 0"),
+        (["paper", "--samples", "0"], "--samples = 0; allowed: an integer ≥ 1"),
+        (["wind", "--seeds", "1", "-2"], "--seeds contains -2; allowed: integers ≥ 0"),
         (["cwc", "--seeds", "-1"], "--seeds contains -1; allowed: integers ≥ 0"),
     ],
 )

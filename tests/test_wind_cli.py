@@ -17,7 +17,7 @@ def test_cli_writes_netcdf_and_png(tmp_path):
             "4",
             "--duration-s",
             "30",
-            "--seed",
+            "--seeds",
             "3",
             "4",
             "--mean-wind-m-s",

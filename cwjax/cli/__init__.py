@@ -14,7 +14,7 @@ import os
 import sys
 
 from .._version import __version__
-from ._common import HelpFormatter
+from ._common import HelpFormatter, is_deprecated
 
 # Subcommand modules, in the order `--help` lists them.
 COMMANDS: list[str] = [
@@ -53,7 +53,13 @@ def _subparser(parser: argparse.ArgumentParser, name: str | None) -> argparse.Ar
 def _unknown_flags(parser: argparse.ArgumentParser, extra: list[str]) -> str:
     """'unrecognized arguments: --x' plus the nearest valid option of that subcommand."""
     msg = f"unrecognized arguments: {' '.join(extra)}"
-    known = [s for a in parser._actions for s in a.option_strings if s.startswith("--")]
+    known = [
+        s
+        for a in parser._actions
+        if not is_deprecated(a)  # suggest the current spelling, never an old one
+        for s in a.option_strings
+        if s.startswith("--")
+    ]
     for word in extra:
         if word.startswith("-"):
             near = difflib.get_close_matches(word.split("=")[0], known, n=1, cutoff=0.75)

@@ -1,5 +1,11 @@
-"""What every subcommand shares: the help formatter (defaults shown), the `--out` check and
-the staged output folder (a command's files appear together or not at all), progress lines.
+"""What every subcommand shares: the help formatter (defaults shown), the `--out` option
+(default `cwjax-out/<command>`), its check and the staged output folder (a command's files
+appear together or not at all), space-separated lists, deprecated spellings, progress lines.
+
+One spelling per quantity across the commands, the unit in the name (`--mean-wind-m-s`,
+`--twist-ratio`, `--no-figures`); `--seed S` is one (first) seed, `--seeds S …` a list of
+seeds, `--samples N` a number of realisations. Old spellings stay accepted, hidden from the
+help, with a one-line note on stderr (`add_deprecated_alias`).
 """
 
 from __future__ import annotations
@@ -48,6 +54,123 @@ def _fmt(value) -> str:
     if isinstance(value, float):
         return f"{value:g}"
     return str(value)
+
+
+#: Root of the default output folders: command `name` writes into `cwjax-out/<name>`.
+DEFAULT_OUT_ROOT = "cwjax-out"
+
+
+def add_out_argument(parser: argparse.ArgumentParser, command: str) -> None:
+    """`--out DIR`, default `cwjax-out/<command>` (each command its own folder)."""
+    parser.add_argument(
+        "--out", default=f"{DEFAULT_OUT_ROOT}/{command}", metavar="DIR", help="output folder"
+    )
+
+
+class _DeprecatedAlias(argparse.Action):
+    """An old spelling of an option: a one-line note on stderr, then exactly what the
+    current spelling does (the current option's own action is called)."""
+
+    def __init__(self, option_strings, dest, *, target: argparse.Action, **kwargs) -> None:
+        super().__init__(option_strings, dest, **kwargs)
+        self.target = target
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        new = self.target.option_strings[0]
+        print(
+            f"{parser.prog}: note: {option_string} is deprecated, use {new} (same meaning)",
+            file=sys.stderr,
+        )
+        self.target(parser, namespace, values, new)
+
+
+def add_deprecated_alias(parser: argparse.ArgumentParser, old: str, new: str) -> None:
+    """Keep `old` working as a hidden spelling of the option `new` (already added): same
+    value syntax and destination, not listed in `--help`, a deprecation note when used."""
+    target = parser._option_string_actions[new]
+    parser.add_argument(
+        old,
+        action=_DeprecatedAlias,
+        target=target,
+        dest=target.dest,
+        nargs=target.nargs,
+        const=target.const,
+        type=target.type,
+        choices=target.choices,
+        metavar=target.metavar,
+        default=argparse.SUPPRESS,  # the current spelling's default stands
+        help=argparse.SUPPRESS,
+    )
+
+
+def is_deprecated(action: argparse.Action) -> bool:
+    return isinstance(action, _DeprecatedAlias)
+
+
+class _Flatten(argparse.Action):
+    """`nargs="+"` of a `list_of` type: every item is a list (comma form), joined."""
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        setattr(namespace, self.dest, [x for item in values for x in item])
+
+
+def list_of(kind: type, what: str, example: str):
+    """argparse `type` for one item of a space-separated list; an item may itself be a
+    comma-separated list (the older form, `10,15,20`), so both spellings give the same.
+    argparse names the flag in front of the message."""
+    noun = "an integer" if kind is int else "a number"
+
+    def convert(text: str) -> list:
+        parts = [t.strip() for t in text.split(",") if t.strip()]
+        try:
+            values = [kind(t) for t in parts]
+        except ValueError:
+            values = None
+        if not values:
+            raise argparse.ArgumentTypeError(
+                f"{text!r} is not {noun}; allowed: {what}, space-separated, e.g. {example}"
+            )
+        return values
+
+    convert.__name__ = f"list of {kind.__name__}"
+    return convert
+
+
+def add_list_argument(
+    parser: argparse.ArgumentParser,
+    flag: str,
+    *,
+    kind: type = float,
+    what: str,
+    example: str,
+    default,
+    help: str,
+    metavar: str | None = None,
+) -> None:
+    """A list option, `nargs="+"`: `FLAG 10 15 20` (also `FLAG 10,15,20`) → [10.0, 15.0, 20.0]."""
+    parser.add_argument(
+        flag,
+        nargs="+",
+        type=list_of(kind, what, example),
+        action=_Flatten,
+        default=list(default),
+        metavar=metavar,
+        help=help,
+    )
+
+
+def add_seeds_argument(parser: argparse.ArgumentParser, help: str) -> None:
+    """`--seeds S …`: a list of turbulence seeds, default `0` (`--seed S` is one seed)."""
+    add_list_argument(
+        parser,
+        "--seeds",
+        kind=int,
+        what="integer seeds ≥ 0",
+        example="0 1 2",
+        default=[0],
+        metavar="S",
+        help=help,
+    )
 
 
 def progress(msg: str) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ._common import HelpFormatter, OutputFolder
+from ._common import HelpFormatter, OutputFolder, add_out_argument
 
 #: Allowed ranges of the placement flags [mm], those of `cwjax.contact.contact_table` (open
 #: at the low end) stated in the unit of the flag.
@@ -27,6 +27,7 @@ def register(subparsers) -> None:
             "conicity.png and contact_table.csv (SI units named in the headers)."
         ),
     )
+    add_out_argument(p, "contact")
     p.add_argument(
         "--wheel",
         default=None,
@@ -50,7 +51,6 @@ def register(subparsers) -> None:
     p.add_argument(
         "--resolution-mm", type=float, default=0.02, help="fine grid of the rigid solution [mm]"
     )
-    p.add_argument("--out", default="cwjax-out", help="output folder")
     p.set_defaults(func=run)
 
 

@@ -8,7 +8,14 @@ import json
 import math
 from pathlib import Path
 
-from ._common import HelpFormatter, OutputFolder
+from ._common import (
+    HelpFormatter,
+    OutputFolder,
+    add_deprecated_alias,
+    add_list_argument,
+    add_out_argument,
+    add_seeds_argument,
+)
 from ._workers import add_workers_argument, workers_from
 
 DEFAULT_SPEEDS_KMH = (120.0, 140.0, 160.0, 180.0, 200.0)
@@ -40,12 +47,15 @@ def register(subparsers) -> None:
             "<out>/cwc.csv, cwc_details.csv, cwc_settings.json and cwc.png at the end."
         ),
     )
-    p.add_argument(
+    add_out_argument(p, "cwc")
+    add_list_argument(
+        p,
         "--speeds-kmh",
-        type=float,
-        nargs="+",
-        default=list(DEFAULT_SPEEDS_KMH),
-        help="train speeds [km/h] (default 120 140 160 180 200)",
+        what="train speeds in [10, 500] km/h",
+        example="120 160 200",
+        default=DEFAULT_SPEEDS_KMH,
+        metavar="V",
+        help="train speeds [km/h], space-separated",
     )
     p.add_argument(
         "--vehicle",
@@ -67,12 +77,8 @@ def register(subparsers) -> None:
         default=["dynamic", "quasi-static"],
         help="dynamic model and/or the quasi-static three-mass oracle",
     )
-    p.add_argument(
-        "--seeds",
-        type=int,
-        nargs="+",
-        default=[0],
-        help="turbulence seeds (several: one row each plus their mean)",
+    add_seeds_argument(
+        p, "turbulence seeds, space-separated (several: one row each plus their mean)"
     )
     p.add_argument("--threshold", type=float, default=0.9, help="ΔQ/Q0 limit")
     p.add_argument(
@@ -113,9 +119,9 @@ def register(subparsers) -> None:
         default=None,
         help="fixed solver step [s] (default: adaptive Tsit5)",
     )
-    p.add_argument("--no-figure", action="store_true", help="skip cwc.png")
+    p.add_argument("--no-figures", action="store_true", help="skip cwc.png")
+    add_deprecated_alias(p, "--no-figure", "--no-figures")
     add_workers_argument(p)
-    p.add_argument("--out", default="cwjax-out", help="output folder")
     p.set_defaults(func=run)
 
 
@@ -220,7 +226,7 @@ def _run(args, settings, workers, stage) -> int:
         "criterion": "max over both running gears of the sliding-mean mean ΔQ/Q0 of the "
         "windward wheels (smooth peak, temperature T)",
     }
-    paths = write_outputs(stage.dir, rows, details, info, figure=not args.no_figure)
+    paths = write_outputs(stage.dir, rows, details, info, figure=not args.no_figures)
     for p in stage.commit(paths):
         print(f"wrote {p}")
     print(f"cwc: {len(rows)} critical winds in {wall:.0f} s")

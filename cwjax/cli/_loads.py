@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ._common import HelpFormatter, OutputFolder
+from ._common import HelpFormatter, OutputFolder, add_list_argument, add_out_argument
 
 
 def register(subparsers) -> None:
@@ -20,19 +20,24 @@ def register(subparsers) -> None:
             "(SI units) into --out."
         ),
     )
-    p.add_argument(
+    add_out_argument(p, "loads")
+    add_list_argument(
+        p,
         "--speeds-mph",
-        type=float,
-        nargs="+",
+        what="train speeds > 0 mph",
+        example="40 70 100",
         default=[40.0, 70.0, 100.0],
-        help="train speeds [mph] (default 40 70 100)",
+        metavar="V",
+        help="train speeds [mph], space-separated",
     )
-    p.add_argument(
+    add_list_argument(
+        p,
         "--winds-m-s",
-        type=float,
-        nargs="+",
+        what="mean winds > 0 m/s",
+        example="10 15 22",
         default=[10.0, 15.0, 22.0],
-        help="mean wind speeds at 3 m [m/s] (default 10 15 22)",
+        metavar="U",
+        help="mean wind speeds at 3 m [m/s], space-separated",
     )
     p.add_argument("--duration-s", type=float, default=40.0, help="simulated time [s]")
     p.add_argument("--dt-s", type=float, default=0.01, help="load time step [s]")
@@ -57,7 +62,6 @@ def register(subparsers) -> None:
     )
     p.add_argument("--fit-steps", type=int, default=3000, help="Adam steps of the fit")
     p.add_argument("--seed", type=int, default=0, help="random seed of the wind fields")
-    p.add_argument("--out", default="cwjax-out", help="output folder")
     p.set_defaults(func=run)
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from ._common import HelpFormatter, OutputFolder
+from ._common import HelpFormatter, OutputFolder, add_deprecated_alias, add_out_argument
 from ._common import progress as _progress
 from ._workers import add_workers_argument, workers_from
 
@@ -24,14 +24,21 @@ def register(subparsers) -> None:
             "temporary folder beside it, kept if the run fails)."
         ),
     )
-    p.add_argument("--out", default="cwjax-out/paper", help="output folder")
+    add_out_argument(p, "paper")
     p.add_argument(
         "--quick",
         action="store_true",
         help="reduced run: 320 m track, cases A and C, U = 0 and 22 m/s, twist 1:126",
     )
-    p.add_argument("--seeds", type=int, default=1, help="turbulence realisations")
-    p.add_argument("--seed", type=int, default=0, help="first seed")
+    p.add_argument(
+        "--samples",
+        type=int,
+        default=1,
+        metavar="N",
+        help="turbulence realisations (seeds S … S+N−1) per case",
+    )
+    add_deprecated_alias(p, "--seeds", "--samples")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="first seed")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument(
         "--track-stiffness-mn-m",
@@ -58,8 +65,8 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.seeds < 1:
-        raise ValueError(f"--seeds = {args.seeds}; allowed: an integer ≥ 1")
+    if args.samples < 1:
+        raise ValueError(f"--samples = {args.samples}; allowed: an integer ≥ 1")
     if args.seed < 0:
         raise ValueError(f"--seed = {args.seed}; allowed: an integer ≥ 0")
     if args.track_stiffness_mn_m is not None and not 1.0 <= args.track_stiffness_mn_m <= 1e5:
@@ -73,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
     from ..vehicle import class365_like, with_track_stiffness
 
     options = paper_options(
-        quick=args.quick, seeds=args.seeds, seed=args.seed, gradients=args.gradients
+        quick=args.quick, seeds=args.samples, seed=args.seed, gradients=args.gradients
     )
     stage = OutputFolder(args.out, keep_partial=True)  # checked before anything compiles
     t0 = time.perf_counter()

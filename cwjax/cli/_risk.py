@@ -5,18 +5,16 @@ from __future__ import annotations
 import argparse
 import time
 
-from ._common import HelpFormatter, OutputFolder, check_twist_ratio
+from ._common import (
+    HelpFormatter,
+    OutputFolder,
+    add_deprecated_alias,
+    add_list_argument,
+    add_out_argument,
+    check_twist_ratio,
+)
 from ._common import progress as _progress
 from ._workers import add_workers_argument, workers_from
-
-
-def _winds(text: str) -> tuple:
-    try:
-        return tuple(float(x) for x in text.split(",") if x.strip())
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"--winds-m-s = {text!r}; allowed: comma-separated mean winds in m/s, e.g. 10,15,20"
-        ) from None
 
 
 def register(subparsers) -> None:
@@ -35,21 +33,35 @@ def register(subparsers) -> None:
         ),
         formatter_class=HelpFormatter,
     )
-    p.add_argument("--out", default="cwjax-out/risk", help="output folder")
-    p.add_argument("--case", default="A", help="case of the paper's Table 1 (A, B or C)")
-    p.add_argument("--twist", type=float, default=126.0, help="twist ratio N of the ±1:N faults")
+    add_out_argument(p, "risk")
     p.add_argument(
+        "--case", choices=["A", "B", "C"], default="A", help="case of the paper's Table 1"
+    )
+    p.add_argument(
+        "--twist-ratio",
+        type=float,
+        default=126.0,
+        metavar="N",
+        help="twist 1:N of the ±faults, N ≥ 10",
+    )
+    add_deprecated_alias(p, "--twist", "--twist-ratio")
+    add_list_argument(
+        p,
         "--winds-m-s",
-        type=_winds,
+        what="mean winds in (0, 60] m/s",
+        example="10 15 20",
         default=DEFAULT_WINDS,
-        help="mean winds [m/s], comma-separated (default: "
-        + ",".join(f"{u:g}" for u in DEFAULT_WINDS)
-        + ")",
+        metavar="U",
+        help="mean winds [m/s], space-separated",
     )
     p.add_argument(
-        "--samples", type=int, default=DEFAULT_SAMPLES, help="realisations per mean wind"
+        "--samples",
+        type=int,
+        default=DEFAULT_SAMPLES,
+        metavar="N",
+        help="realisations per mean wind",
     )
-    p.add_argument("--seed", type=int, default=0, help="first seed (seeds S … S+N−1)")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="first seed (seeds S … S+N−1)")
     p.add_argument(
         "--width",
         type=int,
@@ -114,7 +126,8 @@ def run(args: argparse.Namespace) -> int:
             "devices in one process (--workers 1) or several worker processes"
         )
     workers = 1 if dask or args.devices != 1 else workers_from(args)
-    check_twist_ratio("--twist", args.twist)
+    check_twist_ratio("--twist-ratio", args.twist_ratio)
+    check_mean_winds(args.winds_m_s)
     if not 0 < args.confidence < 1:
         raise ValueError(f"--confidence = {args.confidence:g}; allowed: (0, 1)")
     from ..studies._monte_carlo import (
@@ -127,8 +140,8 @@ def run(args: argparse.Namespace) -> int:
 
     spec = RiskSpec(
         case=args.case,
-        twist_ratio=args.twist,
-        mean_winds=args.winds_m_s,
+        twist_ratio=args.twist_ratio,
+        mean_winds=tuple(args.winds_m_s),
         samples=args.samples,
         seed=args.seed,
         layout=quick_risk_layout() if args.quick else risk_layout(),
@@ -157,6 +170,15 @@ def run(args: argparse.Namespace) -> int:
     for p in paths:
         print(f"wrote {p}")
     return 1 if result.failures else 0
+
+
+def check_mean_winds(winds) -> None:
+    """`--winds-m-s`: one or more distinct mean winds in (0, 60] m/s (those of `RiskSpec`)."""
+    for u in winds:
+        if not 0.0 < u <= 60.0:  # also NaN
+            raise ValueError(f"--winds-m-s contains {u:g} m/s; allowed: (0, 60] m/s")
+    if len(set(winds)) != len(winds):
+        raise ValueError(f"--winds-m-s = {' '.join(f'{u:g}' for u in winds)} m/s repeats a value")
 
 
 def _run_study(args, spec, memory, workers, on_wind):

@@ -6,7 +6,13 @@ import argparse
 import json
 import time
 
-from ._common import HelpFormatter, OutputFolder, check_twist_ratio
+from ._common import (
+    HelpFormatter,
+    OutputFolder,
+    add_deprecated_alias,
+    add_out_argument,
+    check_twist_ratio,
+)
 from ._common import progress as _progress
 from ._workers import add_workers_argument, workers_from
 
@@ -26,7 +32,7 @@ def register(subparsers) -> None:
             "and tornado.png into --out at the end (see docs/sensitivity.md)."
         ),
     )
-    p.add_argument("--out", default="cwjax-out/sensitivity", help="output folder")
+    add_out_argument(p, "sensitivity")
     p.add_argument("--case", choices=["A", "B", "C"], default="A", help="paper case")
     p.add_argument(
         "--speed-mph", type=float, default=None, help="train speed [mph] (default: the case's)"
@@ -37,16 +43,23 @@ def register(subparsers) -> None:
         default=None,
         help="cant deficiency [mm], < 0 for excess (default: the case's)",
     )
-    p.add_argument("--mean-wind", type=float, default=20.0, help="mean wind U [m/s]")
-    p.add_argument("--twist-ratio", type=float, default=126.0, help="+1:N twist, N ≥ 10")
-    p.add_argument("--seed", type=int, default=0, help="turbulence seed")
+    p.add_argument(
+        "--mean-wind-m-s", type=float, default=20.0, metavar="U", help="mean wind U [m/s]"
+    )
+    add_deprecated_alias(p, "--mean-wind", "--mean-wind-m-s")
+    p.add_argument(
+        "--twist-ratio", type=float, default=126.0, metavar="N", help="+1:N twist, N ≥ 10"
+    )
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="turbulence seed")
     p.add_argument("--before-m", type=float, default=100.0, help="run before the twist [m]")
     p.add_argument("--after-m", type=float, default=60.0, help="run after the twist [m]")
     p.add_argument("--temperature", type=float, default=0.01, help="smooth-peak temperature T")
     p.add_argument(
         "--parameters",
-        default="all",
-        help="comma-separated parameter names (default all; see docs/sensitivity.md)",
+        nargs="+",
+        default=["all"],
+        metavar="NAME",
+        help="parameter names, space-separated, or all (see docs/sensitivity.md)",
     )
     p.add_argument(
         "--mode",
@@ -62,20 +75,23 @@ def register(subparsers) -> None:
     )
     p.add_argument(
         "--fd-ladder",
-        nargs="?",
-        const="default",
+        nargs="*",
         default=None,
-        metavar="STEPS",
-        help="also central differences over these comma-separated relative steps "
-        "(default ladder 1e-3,…,1e-7) for every parameter, to fd_ladder.csv: does FD "
-        "converge to the autodiff gradient? (2 runs per step and parameter)",
+        metavar="STEP",
+        help="also central differences over these relative steps, space-separated (none "
+        "given: the default ladder 1e-3 … 1e-7) for every parameter, to fd_ladder.csv: does "
+        "FD converge to the autodiff gradient? (2 runs per step and parameter)",
     )
     p.add_argument(
-        "--mc-seeds",
+        "--mc-samples",
+        dest="mc_seeds",
         type=int,
         default=0,
-        help="also the smoothed Monte Carlo exceedance probability over this many seeds (0: none)",
+        metavar="N",
+        help="also the smoothed Monte Carlo exceedance probability over this many seeds "
+        "S … S+N−1 (0: none)",
     )
+    add_deprecated_alias(p, "--mc-seeds", "--mc-samples")
     p.add_argument("--mc-threshold", type=float, default=0.6, help="exceedance level c")
     p.add_argument("--mc-tau", type=float, default=0.02, help="sigmoid width τ")
     p.add_argument("--no-figures", action="store_true", help="skip tornado.png")
@@ -97,8 +113,8 @@ def point_from_args(args: argparse.Namespace):
         )
     if args.deficiency_mm is not None and not -300 <= args.deficiency_mm <= 300:
         raise ValueError(f"--deficiency-mm = {args.deficiency_mm:g} mm; allowed: [-300, 300] mm")
-    if not 0 < args.mean_wind <= 60:
-        raise ValueError(f"--mean-wind = {args.mean_wind:g} m/s; allowed: (0, 60] m/s")
+    if not 0 < args.mean_wind_m_s <= 60:
+        raise ValueError(f"--mean-wind-m-s = {args.mean_wind_m_s:g} m/s; allowed: (0, 60] m/s")
     if args.seed < 0:
         raise ValueError(f"--seed = {args.seed}; allowed: an integer ≥ 0")
     for flag, value in (("--before-m", args.before_m), ("--after-m", args.after_m)):
@@ -108,7 +124,7 @@ def point_from_args(args: argparse.Namespace):
         case=args.case,
         speed=None if args.speed_mph is None else args.speed_mph * MPH,
         cant_deficiency=None if args.deficiency_mm is None else args.deficiency_mm * MM,
-        mean_wind=args.mean_wind,
+        mean_wind=args.mean_wind_m_s,
         seed=args.seed,
         twist_ratio=args.twist_ratio,
         before=args.before_m,
@@ -117,36 +133,60 @@ def point_from_args(args: argparse.Namespace):
     )
 
 
-def _ladder_steps(text: str) -> tuple:
-    """Relative steps of `--fd-ladder`, checked before anything is compiled."""
-    if text == "default":
+def _items(value) -> list[str]:
+    """A list option's words, each split on commas (`a b`, `a,b` and `a, b` are the same)."""
+    words = [value] if isinstance(value, str) else list(value)
+    return [t.strip() for w in words for t in w.split(",") if t.strip()]
+
+
+def _ladder_steps(value) -> tuple:
+    """Relative steps of `--fd-ladder` (the parsed list, or one comma-separated string),
+    checked before anything is compiled; none, or "default", is the default ladder."""
+    items = _items(value)
+    if items in ([], ["default"]):
         from ..studies._fd_ladder import LADDER_STEPS
 
         return tuple(LADDER_STEPS)
+    text = " ".join(items)
     try:
-        steps = tuple(float(v) for v in text.split(",") if v.strip())
+        steps = tuple(float(v) for v in items)
     except ValueError:
-        raise ValueError(f"--fd-ladder = {text!r}; give comma-separated numbers") from None
-    if not steps:
-        raise ValueError(f"--fd-ladder = {text!r}; give at least one relative step")
+        raise ValueError(
+            f"--fd-ladder = {text!r}; allowed: relative steps in [1e-09, 0.1], space- or "
+            "comma-separated numbers"
+        ) from None
     for r in steps:
         if not 1e-9 <= r <= 0.1:
             raise ValueError(f"--fd-ladder step {r:g}; allowed range [1e-09, 0.1]")
     return steps
 
 
-def _parameters(text: str):
-    from ..studies._sensitivity_point import DEFAULT_PARAMETERS
+def _parameters(value):
+    """`--parameters`: the parsed list (or one comma-separated string); all = the default set."""
+    import difflib
 
-    if text == "all":
+    from ..studies._sensitivity_point import DEFAULT_PARAMETERS, PARAMETERS
+
+    names = _items(value)
+    if names in ([], ["all"]):
         return DEFAULT_PARAMETERS
-    return tuple(s.strip() for s in text.split(",") if s.strip())
+    for n in names:
+        if n not in PARAMETERS:
+            near = difflib.get_close_matches(n, list(PARAMETERS), n=1)
+            hint = f" (did you mean {near[0]}?)" if near else ""
+            raise ValueError(
+                f"--parameters contains {n!r}{hint}; allowed: all or names from "
+                + ", ".join(PARAMETERS)
+            )
+    if len(set(names)) != len(names):
+        raise ValueError(f"--parameters = {' '.join(names)} repeats a name")
+    return tuple(names)
 
 
 def run(args: argparse.Namespace, *, point=None) -> int:
     """Run the command; `point` overrides the operating point built from `args` (tests)."""
     if args.mc_seeds < 0:
-        raise ValueError(f"--mc-seeds = {args.mc_seeds}; allowed: an integer ≥ 0")
+        raise ValueError(f"--mc-samples = {args.mc_seeds}; allowed: an integer ≥ 0")
     if args.fd_step is not None and not 1e-8 <= args.fd_step <= 0.1:
         raise ValueError(f"--fd-step = {args.fd_step:g}; allowed range [1e-08, 0.1]")
     ladder = None if args.fd_ladder is None else _ladder_steps(args.fd_ladder)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ._common import HelpFormatter, OutputFolder, check_twist_ratio
+from ._common import HelpFormatter, OutputFolder, add_out_argument, check_twist_ratio
 
 #: Shortest paper track: lead-in 100 m + transition 100 m + blend 5 m (`cwjax.track.curve`).
 MIN_LENGTH_M = 205.0
@@ -21,6 +21,7 @@ def register(subparsers) -> None:
             "(SI units, named in the column headers)."
         ),
     )
+    add_out_argument(p, "track")
     p.add_argument(
         "--case", choices=["A", "B", "C", "all"], default="all", help="paper case(s) to build"
     )
@@ -38,7 +39,6 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="random seed for the irregularities")
     p.add_argument("--length-m", type=float, default=2000.0, help="track length [m]")
     p.add_argument("--spacing-m", type=float, default=0.5, help="plot sample spacing [m]")
-    p.add_argument("--out", default="cwjax-out", help="output folder")
     p.set_defaults(func=run)
 
 

@@ -6,7 +6,13 @@ import math
 
 import numpy as np
 
-from ._common import HelpFormatter, OutputFolder
+from ._common import (
+    HelpFormatter,
+    OutputFolder,
+    add_deprecated_alias,
+    add_out_argument,
+    add_seeds_argument,
+)
 
 
 def register(subparsers) -> None:
@@ -17,8 +23,12 @@ def register(subparsers) -> None:
         "z = 3 m, z0 = 0.001 m, Cz = 10) and write wind_field.nc and wind_field.png.",
         formatter_class=HelpFormatter,
     )
-    p.add_argument("--mean-wind-m-s", type=float, default=22.0, help="mean wind U [m/s]")
-    p.add_argument("--seed", type=int, nargs="+", default=[0], help="one or more seeds")
+    add_out_argument(p, "wind")
+    p.add_argument(
+        "--mean-wind-m-s", type=float, default=22.0, metavar="U", help="mean wind U [m/s]"
+    )
+    add_seeds_argument(p, "one or more seeds, space-separated (one field each)")
+    add_deprecated_alias(p, "--seed", "--seeds")
     p.add_argument("--duration-s", type=float, default=120.0, help="record length [s]")
     p.add_argument("--dt-s", type=float, default=0.05, help="time step [s]")
     p.add_argument("--points", type=int, default=100, help="number of wind points")
@@ -29,7 +39,6 @@ def register(subparsers) -> None:
     p.add_argument(
         "--max-frequency-hz", type=float, default=10.0, help="top of the simulated band [Hz]"
     )
-    p.add_argument("--out", default="cwjax-out", help="output folder")
     p.set_defaults(func=run)
 
 
@@ -106,7 +115,7 @@ def run(args) -> int:
 
     check_args(args)
     positions = np.arange(args.points) * args.spacing_m
-    seeds = list(args.seed)
+    seeds = list(args.seeds)
     stage = OutputFolder(args.out)  # checked before anything is computed
     with stage:
         fields = [
@@ -140,9 +149,9 @@ def check_args(args) -> None:
 
     if args.points < 1:
         raise ValueError(f"--points = {args.points}; allowed: an integer ≥ 1")
-    for seed in args.seed:
+    for seed in args.seeds:
         if seed < 0:
-            raise ValueError(f"--seed = {seed}; allowed: integers ≥ 0")
+            raise ValueError(f"--seeds contains {seed}; allowed: integers ≥ 0")
     positive("--mean-wind-m-s", args.mean_wind_m_s, "m/s")
     positive("--duration-s", args.duration_s, "s")
     positive("--dt-s", args.dt_s, "s")
