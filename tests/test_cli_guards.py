@@ -382,12 +382,7 @@ def test_the_shared_quantities_are_spelled_one_way():
     flags = {c: set(_visible_options(p)) for c, p in commands.items()}
     assert {c for c, f in flags.items() if "--mean-wind-m-s" in f} == {"sensitivity", "wind"}
     assert {c for c, f in flags.items() if "--twist-ratio" in f} == {"risk", "sensitivity", "track"}
-    assert {c for c, f in flags.items() if "--no-figures" in f} == {
-        "paper",
-        "risk",
-        "sensitivity",
-        "cwc",
-    }
+    assert {c for c, f in flags.items() if "--no-figures" in f} == set(COMMANDS)
     assert {c for c, f in flags.items() if "--samples" in f} == {"paper", "risk"}
     for f in flags.values():  # no second spelling of these anywhere
         assert not f & {"--mean-wind", "--twist", "--no-figure", "--mc-seeds", "--wind-m-s"}
@@ -472,6 +467,27 @@ def test_default_output_folder_is_used(tmp_path, monkeypatch, capsys):
         "track_A.png",
     ]
     assert sorted(p.name for p in (tmp_path / "cwjax-out").iterdir()) == ["track"]
+
+
+def test_no_figures_writes_the_data_files_only(tmp_path, capsys):
+    track, wind = tmp_path / "t", tmp_path / "w"
+    argv = ["--case", "A", "--length-m", "205", "--spacing-m", "5", "--no-figures"]
+    assert main(["track", *argv, "--out", str(track)]) == 0
+    argv = ["--points", "2", "--duration-s", "5", "--no-figures"]
+    assert main(["wind", *argv, "--out", str(wind)]) == 0
+    assert [p.name for p in track.iterdir()] == ["track_A.csv"]
+    assert [p.name for p in wind.iterdir()] == ["wind_field.nc"]
+    wrote = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("wrote ")]
+    assert wrote == [f"wrote {track / 'track_A.csv'}", f"wrote {wind / 'wind_field.nc'}"]
+
+
+def test_figure_saver_draws_nothing_with_no_figures(tmp_path):
+    def draw(*args):
+        raise AssertionError("drawn although --no-figures")
+
+    save = common.figure_saver(argparse.Namespace(no_figures=True))
+    assert save(tmp_path / "f.png", draw, 1, 2) == []
+    assert list(tmp_path.iterdir()) == []
 
 
 # -- physical sanity guards ------------------------------------------------------------------

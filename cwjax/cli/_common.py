@@ -173,6 +173,25 @@ def add_seeds_argument(parser: argparse.ArgumentParser, help: str) -> None:
     )
 
 
+def add_no_figures_argument(parser: argparse.ArgumentParser, what: str = "the PNG figures"):
+    """`--no-figures`: data files only (the figures are not drawn)."""
+    parser.add_argument("--no-figures", action="store_true", help=f"skip {what}")
+
+
+def figure_saver(args: argparse.Namespace):
+    """`save(path, draw, *draw_args)`: the figure `draw(*draw_args)` saved to `path`, as a
+    list of that one path, or `[]` without drawing it when `--no-figures` was given."""
+
+    def save(path, draw, *draw_args) -> list:
+        if getattr(args, "no_figures", False):
+            return []
+        from ..plot import save_figure
+
+        return [save_figure(draw(*draw_args), path)]
+
+    return save
+
+
 def progress(msg: str) -> None:
     """A time-stamped progress line on stderr (the heartbeat of the long commands)."""
     print(f"[{time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)

@@ -5,7 +5,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ._common import HelpFormatter, OutputFolder, add_out_argument
+from ._common import (
+    HelpFormatter,
+    OutputFolder,
+    add_no_figures_argument,
+    add_out_argument,
+    figure_saver,
+)
 
 #: Allowed ranges of the placement flags [mm], those of `cwjax.contact.contact_table` (open
 #: at the low end) stated in the unit of the flag.
@@ -51,6 +57,7 @@ def register(subparsers) -> None:
     p.add_argument(
         "--resolution-mm", type=float, default=0.02, help="fine grid of the rigid solution [mm]"
     )
+    add_no_figures_argument(p, "the three PNG figures")
     p.set_defaults(func=run)
 
 
@@ -112,7 +119,6 @@ def _build_and_write(args, cc, wheel, rail, shifts, stage) -> list:
 
     from .._units import MM
     from ..io import write_csv
-    from ..plot import save_figure
     from ..plot._contact import plot_conicity, plot_contact_points, plot_contact_table
 
     table = cc.contact_table(
@@ -124,9 +130,10 @@ def _build_and_write(args, cc, wheel, rail, shifts, stage) -> list:
         lateral_shift=shifts,
         resolution=args.resolution_mm * MM,
     )
+    save = figure_saver(args)
     paths = [
-        save_figure(plot_contact_table(table), stage / "contact_table.png"),
-        save_figure(plot_contact_points(table, wheel, rail), stage / "contact_points.png"),
+        *save(stage / "contact_table.png", plot_contact_table, table),
+        *save(stage / "contact_points.png", plot_contact_points, table, wheel, rail),
     ]
     y = np.asarray(table.lateral_shift)
     amps = np.arange(1, int(np.floor(y[-1] / MM)) + 1) * MM
@@ -139,7 +146,7 @@ def _build_and_write(args, cc, wheel, rail, shifts, stage) -> list:
         nominal_radius=args.radius_mm * MM,
     )
     title = f"{wheel.name} / {rail.name}"
-    paths.append(save_figure(plot_conicity(amps, con, title), stage / "conicity.png"))
+    paths += save(stage / "conicity.png", plot_conicity, amps, con, title)
     cols = [
         "lateral_shift_m",
         "roll_angle_rad",

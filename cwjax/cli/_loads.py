@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import argparse
 
-from ._common import HelpFormatter, OutputFolder, add_list_argument, add_out_argument
+from ._common import (
+    HelpFormatter,
+    OutputFolder,
+    add_list_argument,
+    add_no_figures_argument,
+    add_out_argument,
+    figure_saver,
+)
 
 
 def register(subparsers) -> None:
@@ -62,6 +69,7 @@ def register(subparsers) -> None:
     )
     p.add_argument("--fit-steps", type=int, default=3000, help="Adam steps of the fit")
     p.add_argument("--seed", type=int, default=0, help="random seed of the wind fields")
+    add_no_figures_argument(p, "the PNG figures (NetCDF only)")
     p.set_defaults(func=run)
 
 
@@ -103,22 +111,22 @@ def _compute_and_write(args, out) -> list:
     from .._units import mph_to_m_s
     from ..aero import _dataset as ads
     from ..plot import _aero as pa
-    from ..plot import save_figure
 
     paths = []
+    save = figure_saver(args)
     coef = aero.class365_leading_car()
     adm = aero.AdmittanceParameters()
 
     ds = ads.coefficients_dataset(coef)
     paths.append(io.write_netcdf(ds, out / "aero_coefficients.nc"))
-    paths.append(save_figure(pa.plot_coefficients(ds), out / "aero_coefficients.png"))
+    paths += save(out / "aero_coefficients.png", pa.plot_coefficients, ds)
 
     data = aero.load_demo_admittance()
     fit = aero.fit_admittance(data, steps=args.fit_steps)
     ds = ads.admittance_dataset(data, fit)
     ds.attrs["data"] = "SYNTHETIC demo data (cwjax.aero.make_demo_admittance), not measured"
     paths.append(io.write_netcdf(ds, out / "aero_admittance.nc"))
-    paths.append(save_figure(pa.plot_admittance_fit(ds), out / "aero_admittance.png"))
+    paths += save(out / "aero_admittance.png", pa.plot_admittance_fit, ds)
     print(
         "admittance fit: n_bar_prime",
         np.round(np.asarray(fit.n_bar_prime), 4),
@@ -128,7 +136,7 @@ def _compute_and_write(args, out) -> list:
 
     ds = ads.weighting_dataset(adm, 22.0, mph_to_m_s(100.0), float(coef.car_length))
     paths.append(io.write_netcdf(ds, out / "aero_weighting.nc"))
-    paths.append(save_figure(pa.plot_weighting_functions(ds), out / "aero_weighting.png"))
+    paths += save(out / "aero_weighting.png", pa.plot_weighting_functions, ds)
 
     speeds = [mph_to_m_s(v) for v in args.speeds_mph]
     length = float(coef.car_length)
@@ -164,7 +172,7 @@ def _compute_and_write(args, out) -> list:
     )
     paths.append(io.write_netcdf(ds, out / "aero_loads.nc"))
     for name in ("side_force", "lift", "roll_moment"):
-        paths.append(save_figure(pa.plot_force_histories(ds, name), out / f"aero_{name}.png"))
+        paths += save(out / f"aero_{name}.png", pa.plot_force_histories, ds, name)
     for c in range(ds.sizes["case"]):
         f = ds["side_force"].isel(case=c).values
         print(

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import argparse
 
-from ._common import HelpFormatter, OutputFolder, add_out_argument, check_twist_ratio
+from ._common import (
+    HelpFormatter,
+    OutputFolder,
+    add_no_figures_argument,
+    add_out_argument,
+    check_twist_ratio,
+    figure_saver,
+)
 
 #: Shortest paper track: lead-in 100 m + transition 100 m + blend 5 m (`cwjax.track.curve`).
 MIN_LENGTH_M = 205.0
@@ -39,6 +46,7 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="random seed for the irregularities")
     p.add_argument("--length-m", type=float, default=2000.0, help="track length [m]")
     p.add_argument("--spacing-m", type=float, default=0.5, help="plot sample spacing [m]")
+    add_no_figures_argument(p, "the track_<case>.png figures")
     p.set_defaults(func=run)
 
 
@@ -47,7 +55,6 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from .. import track as tr
-    from ..plot import save_figure
     from ..plot._track import plot_track
     from ..track._dataset import track_dataset
 
@@ -72,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
     cases = ["A", "B", "C"] if args.case == "all" else [args.case]
     distance = np.arange(0.0, args.length_m + 0.5 * args.spacing_m, args.spacing_m)
     written = []
+    save = figure_saver(args)
     stage = OutputFolder(args.out)  # checked before anything is computed
     with stage:
         for case in cases:
@@ -96,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
                 f"case {case}: R = {float(c.radius):g} m, cant {1e3 * float(c.cant):.1f} mm, "
                 f"{float(c.speed) / 0.44704:g} mph"
             )
-            written.append(save_figure(plot_track(ds, title), stage / f"track_{case}.png"))
+            written += save(stage / f"track_{case}.png", plot_track, ds, title)
         for path in stage.commit(written):
             print(f"wrote {path}")
     return 0

@@ -10,8 +10,10 @@ from ._common import (
     HelpFormatter,
     OutputFolder,
     add_deprecated_alias,
+    add_no_figures_argument,
     add_out_argument,
     add_seeds_argument,
+    figure_saver,
 )
 
 
@@ -20,7 +22,7 @@ def register(subparsers) -> None:
         "wind",
         help="simulate a turbulent cross-wind field (Kaimal/Davenport, Deodatis)",
         description="Simulate the paper's turbulent wind field (100 points every 20 m, "
-        "z = 3 m, z0 = 0.001 m, Cz = 10) and write wind_field.nc and wind_field.png.",
+        "z = 3 m, z0 = 0.001 m, Cz = 10) and write wind_field.nc and wind_field.png into --out.",
         formatter_class=HelpFormatter,
     )
     add_out_argument(p, "wind")
@@ -39,6 +41,7 @@ def register(subparsers) -> None:
     p.add_argument(
         "--max-frequency-hz", type=float, default=10.0, help="top of the simulated band [Hz]"
     )
+    add_no_figures_argument(p, "wind_field.png")
     p.set_defaults(func=run)
 
 
@@ -110,7 +113,6 @@ def run(args) -> int:
 
     from .. import wind
     from ..io import write_netcdf
-    from ..plot import save_figure
     from ..plot._wind import wind_field_figure
 
     check_args(args)
@@ -134,8 +136,8 @@ def run(args) -> int:
         ]
         ds = build_dataset(args, fields, seeds)
         nc = write_netcdf(ds, stage / "wind_field.nc")
-        png = save_figure(wind_field_figure(ds), stage / "wind_field.png")
-        for path in stage.commit([nc, png]):
+        png = figure_saver(args)(stage / "wind_field.png", wind_field_figure, ds)
+        for path in stage.commit([nc, *png]):
             print(f"wrote {path}")
     return 0
 
