@@ -555,3 +555,18 @@ def test_compile_cache_directory_from_env(monkeypatch, tmp_path):
     assert cache_dir_from_env() == str(tmp_path / "xdg" / "cwjax" / "jax")
     # the test session's own cache is on (conftest), shared by the xdist workers
     assert jax.config.jax_compilation_cache_dir
+
+
+def test_peak_gradients_mark_the_calm_mean_wind_derivative(monkeypatch):
+    """`peak_gradients` returns writable NumPy, d/dU NaN at U = 0 (the turbulence is masked
+    there), both values as computed otherwise (the autodiff itself: tests/test_pipeline.py)."""
+    import jax.numpy as jnp
+
+    from cwjax.studies import _paper
+
+    monkeypatch.setattr(_paper, "_peak_gradient", lambda spec, p, x: jnp.asarray([0.5, -2.0]))
+    calm = types.SimpleNamespace(mean_wind=jnp.asarray(0.0), twist_slope=jnp.asarray(0.01))
+    windy = types.SimpleNamespace(mean_wind=jnp.asarray(22.0), twist_slope=jnp.asarray(0.01))
+    g0 = _paper.peak_gradients(None, calm)
+    assert np.isnan(g0[0]) and g0[1] == -2.0
+    np.testing.assert_array_equal(_paper.peak_gradients(None, windy), [0.5, -2.0])

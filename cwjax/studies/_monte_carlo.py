@@ -154,7 +154,7 @@ class RiskSpec:
 class StaticTiming:
     """The `RunTiming` of a risk run as a hashable value (a static field of `RiskProblem`):
     `start`, `end`, `car_length`, `leading_offset`, `nose_start`, `max_duration`,
-    `field_duration` [m, s], `load_times` (n_t,) [s]."""
+    `field_duration`, `min_speed` [m, s, m/s], `load_times` (n_t,) [s]."""
 
     def __init__(self, timing):
         self.start, self.end = float(timing.start), float(timing.end)
@@ -162,6 +162,7 @@ class StaticTiming:
         self.leading_offset = float(timing.leading_offset)
         self.nose_start = float(timing.nose_start)
         self.max_duration = float(timing.max_duration)
+        self.min_speed = float(timing.min_speed)
         self.field_duration = float(timing.field_duration)
         self.load_times = np.asarray(timing.load_times)
         self._key = (
@@ -171,6 +172,7 @@ class StaticTiming:
             self.leading_offset,
             self.load_times.shape[0],
             float(self.load_times[1]),
+            self.min_speed,
         )
 
     def __hash__(self):

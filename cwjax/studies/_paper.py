@@ -203,7 +203,7 @@ def peak_gradients(spec: RunSpec, params: RunParams) -> np.ndarray:
     the derivative at the peak's sample and wheel. At U = 0 the field is masked to zero
     (`cwjax.pipeline.wind_field`), so d/dU is not defined there: NaN."""
     x = jnp.stack([params.mean_wind, params.twist_slope])
-    g = np.asarray(jax.block_until_ready(_peak_gradient(spec, params, x)), float)
+    g = np.array(jax.block_until_ready(_peak_gradient(spec, params, x)), dtype=float)
     if float(params.mean_wind) <= 0.0:
         g[0] = np.nan
     return g
