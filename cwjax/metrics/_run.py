@@ -43,7 +43,8 @@ class RunMetrics(eqx.Module):
       `peak_flange_climb_wheel`, `peak_flange_climb_at` [m].
     - `smooth_peak_unloading_ratio`, `smooth_peak_flange_climb_ratio` [-]: log-sum-exp
       peaks at the run's temperature (the quantities to differentiate).
-    - `ok` bool, `result` int (diffrax code), `distance_reached` [m], `num_steps` int.
+    - `ok` bool, `result` int (solver outcome, 0 = success; `cwjax.solve.failure_report`),
+      `distance_reached` [m], `num_steps` int.
 
     Peaks are taken over the finite part of the run only (samples past a failure, or whose
     window reaches past it, count as 0); a failed run is flagged by `ok`, never hidden.

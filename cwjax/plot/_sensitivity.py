@@ -17,7 +17,6 @@ def plot_tornado(result, outputs=("unloading", "flange_climb")):
     among `"unloading"`, `"flange_climb"`. Each bar is annotated with the relative error of
     the autodiff gradient against the central finite difference.
     """
-    from ..studies._sensitivity_outputs import DIFFERENTIATED, ranking
     from ._common import subplots
 
     fig, axes = subplots(
@@ -25,8 +24,8 @@ def plot_tornado(result, outputs=("unloading", "flange_climb")):
     )
     axes = np.atleast_1d(axes)
     for ax, output in zip(axes, outputs, strict=True):
-        j = DIFFERENTIATED[output]
-        order = ranking(result.elasticity[j])[::-1]  # matplotlib draws bottom-up
+        j = result.output_row(output)
+        order = result.ranked(output)[::-1]  # matplotlib draws bottom-up
         e = np.asarray(result.elasticity[j])[order]
         names = [result.names[i] for i in order]
         colours = ["C3" if v > 0 else "C0" for v in e]

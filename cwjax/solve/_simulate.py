@@ -25,15 +25,44 @@ import numpy as np
 from .._checks import check_positive, check_range, is_concrete
 from .._math import safe_sqrt
 from ..metrics import flange_climb_ratio as _flange_climb_ratio
-from ..vehicle._dynamics import RunInputs, evaluate
-from ..vehicle._equilibrium import equilibrium
-from ..vehicle._kinematics import CANT, KAPPA, track_geometry
-from ..vehicle._state import N_DOF
+from ..vehicle import RunInputs, equilibrium, evaluate, kinematics, state
 from ._config import SimulationConfig
 
 __all__ = ["Trajectory", "SimulationError", "simulate", "failure_report", "validate_vehicle"]
 
-_RESULT_MESSAGES = diffrax.RESULTS._index_to_message
+N_DOF = state.N_DOF
+_WHEELSETS = tuple(f"wheelset{w}" for w in range(1, 5))
+#: positions in the state of the wheelsets' lateral shifts and yaw angles (velocities follow)
+_WHEELSET_LATERAL = np.array([state.index(w, "y") for w in _WHEELSETS])
+_WHEELSET_YAW = np.array([state.index(w, "yaw") for w in _WHEELSETS])
+_CAR_ROLL = state.index("car", "roll")
+
+#: the outcomes a `diffeqsolve` of an ODE can report, by their public diffrax names; the
+#: run's `result` is the position in this tuple (0 = success), its message
+#: `diffrax.RESULTS[item]`; anything else is reported as `len(_OUTCOMES)`
+_OUTCOMES = tuple(
+    getattr(diffrax.RESULTS, name)
+    for name in (
+        "successful",
+        "max_steps_reached",
+        "singular",
+        "breakdown",
+        "nonlinear_divergence",
+        "nonlinear_max_steps_reached",
+        "dt_min_reached",
+        "event_occurred",
+    )
+    if hasattr(diffrax.RESULTS, name)
+)
+_RESULT_MESSAGES = tuple(diffrax.RESULTS[item] for item in _OUTCOMES) + (
+    "the solver reported an unlisted outcome",
+)
+
+
+def _result_code(result):
+    """Position of a diffrax `RESULTS` item in `_OUTCOMES` (int array; public API only)."""
+    hits = jnp.stack([result == item for item in _OUTCOMES])
+    return jnp.where(jnp.any(hits), jnp.argmax(hits), len(_OUTCOMES))
 
 
 class SimulationError(RuntimeError):
@@ -62,8 +91,9 @@ class Trajectory(eqx.Module):
       integrals `∫ Q ds`, `∫ Y/Q ds` from the start of the run (integrated with the
       state), from which `cwjax.metrics.window_mean` gives exact, alias-free moving
       averages (the paper's 2 m filter) at every output sample.
-    - `ok` bool: solver succeeded and every sample is finite; `result` int: diffrax result
-      code (0 = success); `num_steps`, `num_accepted_steps`, `num_rejected_steps` int;
+    - `ok` bool: solver succeeded and every sample is finite; `result` int: the solver's
+      outcome (0 = success, 1 = step budget exhausted, …: `_OUTCOMES`, messages in
+      `failure_report`); `num_steps`, `num_accepted_steps`, `num_rejected_steps` int;
       `distance_reached` [m]: last distance with a finite state;
       `equilibrium_residual` [m/s²]: max-norm of the initial-equilibrium residual.
     """
@@ -230,7 +260,7 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
 
     def sample(t, y):
         ev = evaluate(inputs, t, y[:N_DOF], y[N_DOF:])
-        geo, _, _ = track_geometry(inputs.track, (inputs.start + V * t)[None])
+        geo, _, _ = kinematics.track_geometry(inputs.track, (inputs.start + V * t)[None])
         return ev, geo[0]
 
     ev, geo = jax.vmap(sample)(ts, ys)
@@ -240,8 +270,9 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
     q0b = jnp.broadcast_to(q0_wheels[None, :], (n, 8))
     finite = jnp.all(jnp.isfinite(sol.ys), axis=-1)
     reached = jnp.max(jnp.where(finite, distance, distance[0]))
-    ok = (sol.result._value == 0) & jnp.all(finite)
-    kappa, cant = geo[:, KAPPA], geo[:, CANT]
+    code = _result_code(sol.result)
+    ok = (code == 0) & jnp.all(finite)
+    kappa, cant = geo[:, kinematics.KAPPA], geo[:, kinematics.CANT]
     lat = ev.acceleration[:, 0] + V * V * kappa * jnp.cos(cant) + veh.gravity * jnp.sin(cant)
     a, l = veh.bogie_semi_spacing, veh.semi_wheelbase
     return Trajectory(
@@ -252,16 +283,16 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
         Y=Y,
         flange_climb_ratio=_flange_climb_ratio(Y, Q),
         unloading_ratio=(q0b - Q) / q0b,
-        wheelset_lateral=ys[:, jnp.array([15, 19, 23, 27])],
-        angle_of_attack=ys[:, jnp.array([18, 22, 26, 30])],
+        wheelset_lateral=ys[:, _WHEELSET_LATERAL],
+        angle_of_attack=ys[:, _WHEELSET_YAW],
         car_lateral_acceleration=lat,
         car_vertical_acceleration=ev.acceleration[:, 1],
-        car_roll=ys[:, 2],
+        car_roll=ys[:, _CAR_ROLL],
         state=ys,
         cumulative_Q=integrals[:, :8],
         cumulative_flange_climb=integrals[:, 8:],
         ok=ok,
-        result=sol.result._value,
+        result=code,
         num_steps=sol.stats["num_steps"],
         num_accepted_steps=sol.stats["num_accepted_steps"],
         num_rejected_steps=sol.stats["num_rejected_steps"],

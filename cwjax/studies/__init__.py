@@ -5,6 +5,7 @@ characteristic wind curves: docs/cwc.md)."""
 from ._cwc import CWCSettings as CWCSettings
 from ._cwc import characteristic_wind_curves as characteristic_wind_curves
 from ._cwc import critical_wind as critical_wind
+from ._cwc import cwc_layout as cwc_layout
 from ._monte_carlo import Peaks as Peaks
 from ._monte_carlo import RiskResult as RiskResult
 from ._monte_carlo import RiskSpec as RiskSpec
@@ -31,6 +32,7 @@ from ._risk_outputs import write_risk as write_risk
 from ._risk_statistics import clopper_pearson as clopper_pearson
 from ._risk_statistics import convergence_table as convergence_table
 from ._risk_statistics import risk_statistics as risk_statistics
+from ._roots import illinois as illinois
 from ._scenarios import CASE_DIRECTION as CASE_DIRECTION
 from ._scenarios import PaperLayout as PaperLayout
 from ._scenarios import Scenario as Scenario

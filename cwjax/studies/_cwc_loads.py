@@ -10,8 +10,6 @@ the mean wind U (for the Newton step of `cwjax.studies._cwc.critical_wind`).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import equinox as eqx
 import jax
 import jax.numpy as jnp
@@ -19,9 +17,6 @@ import numpy as np
 
 from ..aero import unsteady_loads
 from ..wind import ChineseHatGust, seen_by_train, simulate_field
-
-if TYPE_CHECKING:
-    from ._cwc import CWCLayout
 
 __all__ = ["hat_loads", "turbulent_loads", "turbulence_key"]
 
@@ -51,9 +46,10 @@ def _hat_loads_jvp(coefficients, mean_wind, speed, times, peak_time, settings):
     return jax.jvp(f, (mean_wind,), (jnp.ones_like(mean_wind),))
 
 
-def hat_loads(layout: CWCLayout, mean_wind, speed):
+def hat_loads(layout, mean_wind, speed):
     """Chinese-hat `AeroLoads` and their derivative w.r.t. the mean wind U [m/s] at train
-    `speed` [m/s]: `(loads, dloads/dU)` (the times' tangent is zero)."""
+    `speed` [m/s] on `layout` (a `CWCLayout` of `cwjax.studies._cwc`): `(loads,
+    dloads/dU)` (the times' tangent is zero)."""
     loads, tangent = _hat_loads_jvp(
         layout.coefficients,
         jnp.asarray(mean_wind, float),
@@ -77,9 +73,10 @@ def _turbulent_loads_of_field(coefficients, field, speed, times, nose_start, sta
     return unsteady_loads(coefficients, seen)
 
 
-def turbulent_loads(layout: CWCLayout, mean_wind, speed, seed=None):
-    """Turbulent `AeroLoads` (Kaimal field of `seed`, default `settings.seed`) and their
-    derivative w.r.t. the mean wind U [m/s]: `(loads, dloads/dU)`."""
+def turbulent_loads(layout, mean_wind, speed, seed=None):
+    """Turbulent `AeroLoads` (Kaimal field of `seed`, default `settings.seed`) on `layout`
+    (a `CWCLayout`) and their derivative w.r.t. the mean wind U [m/s]: `(loads,
+    dloads/dU)`."""
     s = layout.settings
     seed = s.seed if seed is None else seed
     positions = np.arange(0.0, float(layout.track.length) + s.wind_spacing, s.wind_spacing)

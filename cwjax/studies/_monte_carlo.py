@@ -33,23 +33,35 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-import equinox as eqx
 import jax
-import jax.numpy as jnp
 import numpy as np
-import scipy.fft
 
 from .._checks import check_range
 from ..aero import class365_leading_car
 from ..solve import failure_report, simulate
-from ..track import PAPER_CASES
 from ..vehicle import class365_like
-from ..wind import WindField, spectral_factors, synthesize
 from ._compile_cache import enable_compile_cache
+from ._risk_problem import (  # noqa: F401 (re-exported: the CLI and tests import them here)
+    DEFAULT_SAMPLES,
+    DEFAULT_WINDS,
+    PEAK_FIELDS,
+    Peaks,
+    RiskProblem,
+    RiskSpec,
+    StaticTiming,
+    batch_peaks,
+    cached_problem,
+    keys_for,
+    quick_risk_layout,
+    realisation_field,
+    realisation_loads,
+    realisation_peaks,
+    risk_layout,
+    risk_problem,
+)
 from ._risk_statistics import convergence_table, risk_statistics
-from ._scenarios import PaperLayout, paper_scenarios, scenario_track, wind_key
-from ._sweep import _member, settings_for
-from ._winds import run_timing, scenario_loads
+from ._scenarios import wind_key
+from ._sharding import seed_mesh, sharded_peaks
 
 __all__ = [
     "RiskSpec",
@@ -67,262 +79,8 @@ __all__ = [
     "monte_carlo",
 ]
 
-#: Default mean winds [m/s] and realisations per wind of `cwjax risk` (docs/risk.md).
-DEFAULT_WINDS = (10.0, 15.0, 20.0, 25.0)
-DEFAULT_SAMPLES = 100
 #: Default vmap width per device: CPU (larger vmaps are not faster there) / accelerator.
 CPU_WIDTH, ACCELERATOR_WIDTH = 8, 1024
-
-
-def risk_layout() -> PaperLayout:
-    """Default layout of the risk study: a 320 m section of the case-A track.
-
-    The events of the 2 km paper layout, shortened (a run's cost is proportional to the
-    simulated distance): 40 m tangent, 40 m transition into the full curve, the constant
-    wind faded in over 80–100 m, the `+1:N` twist at 180 m and the `−1:N` twist at 250 m
-    with the paper layout's twist shape (3 m ramp, 1 m dwell, 30 m return), loads every
-    0.02 s, 5 wind stations: `PaperLayout.quick()` with the paper's 30 m twist return and
-    0.02 s load step.
-    """
-    return dataclasses.replace(PaperLayout.quick(), twist_recovery=30.0, loads_dt=0.02)
-
-
-def quick_risk_layout() -> PaperLayout:
-    """A 160 m section for a fast look and the tests (`cwjax risk --quick`): 20 m tangent,
-    20 m transition, wind faded in over 40–50 m, twists at 80 m and 120 m (20 m return),
-    loads every 0.025 s, 3 wind stations."""
-    return PaperLayout(
-        length=160.0,
-        lead_in=20.0,
-        transition=20.0,
-        onset=40.0,
-        onset_length=10.0,
-        twist_positive_at=80.0,
-        twist_negative_at=120.0,
-        twist_recovery=20.0,
-        sudden_twist_at=80.0,
-        loads_dt=0.025,
-        stations=3,
-    )
-
-
-@dataclasses.dataclass(frozen=True)
-class RiskSpec:
-    """What a risk study runs (static, hashable, picklable: it travels to Dask workers).
-
-    **Fields**: `case` of Table 1 (`"A"`); `twist_ratio` N of the ±1:N twists (126);
-    `mean_winds` tuple [m/s], each in (0, 60] (U = 0 has no turbulence, nothing to
-    sample); `samples` N realisations per mean wind; `seed` first seed (seeds
-    `seed … seed + N − 1`); `layout` (`risk_layout()`).
-    """
-
-    case: str = "A"
-    twist_ratio: float = 126.0
-    mean_winds: tuple = DEFAULT_WINDS
-    samples: int = DEFAULT_SAMPLES
-    seed: int = 0
-    layout: PaperLayout = dataclasses.field(default_factory=risk_layout)
-
-    def __post_init__(self):
-        if self.case not in PAPER_CASES:
-            raise ValueError(f"case = {self.case!r}; allowed: {', '.join(PAPER_CASES)}")
-        check_range("twist_ratio", self.twist_ratio, "", low=10.0)
-        winds = tuple(float(u) for u in self.mean_winds)
-        if not winds:
-            raise ValueError("mean_winds = (); allowed: one or more mean winds in (0, 60] m/s")
-        check_range("mean_winds", np.asarray(winds), "m/s", low=0.0, high=60.0, low_inclusive=False)
-        if len(set(winds)) != len(winds):
-            raise ValueError(f"mean_winds = {winds} m/s contains duplicates")
-        check_range("samples", self.samples, "", low=1, high=10**7)
-        check_range("seed", self.seed, "", low=0, high=2**31 - 1 - int(self.samples))
-        object.__setattr__(self, "mean_winds", winds)
-        object.__setattr__(self, "twist_ratio", float(self.twist_ratio))
-        object.__setattr__(self, "samples", int(self.samples))
-        object.__setattr__(self, "seed", int(self.seed))
-
-    @property
-    def seeds(self) -> np.ndarray:
-        return np.arange(self.seed, self.seed + self.samples, dtype=np.int64)
-
-    def scenario(self, mean_wind: float):
-        """The paper-study `Scenario` of a realisation at `mean_wind` [m/s]."""
-        return paper_scenarios(
-            cases=(self.case,), winds=(mean_wind,), twists=(self.twist_ratio,), sudden_winds=()
-        )[0]
-
-
-class StaticTiming:
-    """The `RunTiming` of a risk run as a hashable value (a static field of `RiskProblem`):
-    `start`, `end`, `car_length`, `leading_offset`, `nose_start`, `max_duration`,
-    `field_duration`, `min_speed` [m, s, m/s], `load_times` (n_t,) [s]."""
-
-    def __init__(self, timing):
-        self.start, self.end = float(timing.start), float(timing.end)
-        self.car_length = float(timing.car_length)
-        self.leading_offset = float(timing.leading_offset)
-        self.nose_start = float(timing.nose_start)
-        self.max_duration = float(timing.max_duration)
-        self.min_speed = float(timing.min_speed)
-        self.field_duration = float(timing.field_duration)
-        self.load_times = np.asarray(timing.load_times)
-        self._key = (
-            self.start,
-            self.end,
-            self.car_length,
-            self.leading_offset,
-            self.load_times.shape[0],
-            float(self.load_times[1]),
-            self.min_speed,
-        )
-
-    def __hash__(self):
-        return hash(self._key)
-
-    def __eq__(self, other):
-        return isinstance(other, StaticTiming) and self._key == other._key
-
-
-class RiskProblem(eqx.Module):
-    """Everything the realisations at one mean wind share (everything but the key).
-
-    **Fields**: `vehicle`, `coefficients`, `track`, `factors` (`SpectralFactors` of U),
-    `speed` [m/s], `wind` U [m/s]; static (the same for every U, so one compile serves all
-    winds): `scenario` (with `mean_wind = 0`), `layout`, `timing` (`StaticTiming`), `n_times`
-    (samples of the wind field), `settings` (`SweepSettings`).
-    """
-
-    vehicle: Any
-    coefficients: Any
-    track: Any
-    factors: Any
-    speed: Any
-    wind: Any
-    scenario: Any = eqx.field(static=True)
-    layout: PaperLayout = eqx.field(static=True)
-    timing: StaticTiming = eqx.field(static=True)
-    n_times: int = eqx.field(static=True)
-    settings: Any = eqx.field(static=True)
-
-    @property
-    def mean_wind(self) -> float:
-        return float(self.wind)
-
-
-def risk_problem(spec: RiskSpec, mean_wind: float, *, vehicle=None, coefficients=None):
-    """`RiskProblem` of `spec` at `mean_wind` [m/s] (concrete; checks run before any compile).
-
-    The spectral factors are those `study_field` (so `cwjax.wind.simulate_field`) uses for
-    the same layout, run timing and U: positions every `wind_spacing` below the track
-    length, `n_fft = next_fast_len(n_t)`, the layout's `wind_dt` and band.
-    """
-    if float(mean_wind) not in spec.mean_winds:
-        raise ValueError(f"mean_wind = {mean_wind!r} m/s is not one of {spec.mean_winds} m/s")
-    vehicle = class365_like() if vehicle is None else vehicle
-    coefficients = class365_leading_car() if coefficients is None else coefficients
-    layout = spec.layout
-    s = spec.scenario(float(mean_wind))
-    timing = run_timing(layout, vehicle, coefficients, [s])
-    positions = np.arange(0.0, layout.length - 1e-9, layout.wind_spacing)
-    n_times = int(round(timing.field_duration / layout.wind_dt)) + 1
-    factors = spectral_factors(
-        positions,
-        layout.wind_dt,
-        float(mean_wind),
-        n_fft=int(scipy.fft.next_fast_len(n_times)),
-        max_frequency=layout.max_frequency,
-    )
-    return RiskProblem(
-        vehicle=vehicle,
-        coefficients=coefficients,
-        track=scenario_track(s, layout),
-        factors=factors,
-        speed=jnp.asarray(s.speed, float),
-        wind=jnp.asarray(float(mean_wind)),
-        # the compiled function must not depend on U: the static scenario carries U = 0 (its
-        # loads use only the scenario kind and speed), U itself is the array leaf `wind`
-        scenario=dataclasses.replace(s, mean_wind=0.0),
-        layout=layout,
-        timing=StaticTiming(timing),
-        n_times=n_times,
-        settings=settings_for(timing, layout),
-    )
-
-
-@functools.lru_cache(maxsize=16)
-def cached_problem(spec: RiskSpec, mean_wind: float) -> RiskProblem:
-    """`risk_problem` with the default vehicle and coefficients, once per process (a Dask
-    worker builds each mean wind's problem once, however many blocks it runs)."""
-    return risk_problem(spec, mean_wind)
-
-
-class Peaks(eqx.Module):
-    """Per-realisation results (leading axis = realisation; NumPy out of `run_seeds`).
-
-    **Fields**: `peak_unloading` [-] peak 2 m-mean ΔQ/Q over the 8 wheels and the run;
-    `peak_unloading_at` [m] wheel track position; `peak_unloading_wheel` (0 = ws1 L);
-    `full_unloading_length` [m] longest distance with ΔQ/Q ≥ 1; `peak_flange_climb` [-]
-    peak 2 m-mean Y/Q; `peak_flange_climb_at` [m]; `ok` bool; `result` diffrax code;
-    `distance_reached` [m]; `num_steps`.
-    """
-
-    peak_unloading: Any
-    peak_unloading_at: Any
-    peak_unloading_wheel: Any
-    full_unloading_length: Any
-    peak_flange_climb: Any
-    peak_flange_climb_at: Any
-    ok: Any
-    result: Any
-    distance_reached: Any
-    num_steps: Any
-
-
-PEAK_FIELDS = tuple(f.name for f in dataclasses.fields(Peaks))
-#: `RunMetrics` names of the `Peaks` fields that are spelled differently there
-_METRIC_OF = {
-    "peak_unloading": "peak_unloading_ratio",
-    "peak_flange_climb": "peak_flange_climb_ratio",
-}
-
-
-def _field(problem: RiskProblem, key) -> WindField:
-    """`U + u'` for one key: `simulate_field`'s synthesis with the precomputed factors."""
-    f = problem.factors
-    turb = synthesize(key, f, problem.n_times)
-    times = jnp.arange(problem.n_times, dtype=float) * problem.layout.wind_dt
-    return WindField(f.positions, times, f.mean_speed + turb, f.mean_speed)
-
-
-def _loads(problem: RiskProblem, key):
-    field = _field(problem, key)
-    return scenario_loads(
-        problem.scenario, problem.layout, problem.timing, field, problem.coefficients
-    )
-
-
-def _one(problem: RiskProblem, key) -> Peaks:
-    m = _member(
-        problem.vehicle, problem.track, _loads(problem, key), problem.speed, problem.settings
-    )
-    return Peaks(**{name: getattr(m, _METRIC_OF.get(name, name)) for name in PEAK_FIELDS})
-
-
-def batch_peaks(problem: RiskProblem, keys) -> Peaks:
-    """`Peaks` (n,) of a batch of keys (n,): `vmap` of one realisation (not jitted; used by
-    `realisation_peaks` and, per device, by `cwjax.studies._sharding`)."""
-    return jax.vmap(lambda k: _one(problem, k))(keys)
-
-
-@eqx.filter_jit
-def realisation_peaks(problem: RiskProblem, keys) -> Peaks:
-    """`Peaks` (n,) of a batch of keys (n,) in one `jit` (one compile per batch size)."""
-    return batch_peaks(problem, keys)
-
-
-def keys_for(seeds, mean_wind: float):
-    """Stacked `wind_key(seed, U)` for `seeds` (n,): the only randomness of a realisation."""
-    return jnp.stack([wind_key(int(s), float(mean_wind)) for s in np.asarray(seeds).ravel()])
-
 
 _BYTES_CACHE: dict = {}
 #: Working set of a realisation per byte of its field, loads and trajectory (calibrated).
@@ -340,11 +98,11 @@ def realisation_bytes(problem: RiskProblem) -> int:
     """
 
     def one(k):
-        loads = _loads(problem, k)
+        loads = realisation_loads(problem, k)
         traj = simulate(
             problem.vehicle, problem.track, problem.speed, loads, config=problem.settings.config
         )
-        return _field(problem, k), loads, traj
+        return realisation_field(problem, k), loads, traj
 
     # the shapes depend on the static parts only: trace once per configuration
     key = (
@@ -396,7 +154,6 @@ def run_seeds(
     repeats of its last seed and the padding discarded, so one compiled function serves
     every block.
     """
-    from ._sharding import sharded_peaks
 
     seeds = np.asarray(seeds, np.int64).reshape(-1)
     if seeds.size == 0:
@@ -515,7 +272,6 @@ def monte_carlo(
     bit for bit (tested).
     """
     from ._pool import check_workers
-    from ._sharding import seed_mesh
 
     spec = RiskSpec() if spec is None else spec
     workers = check_workers(workers)

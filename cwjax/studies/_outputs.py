@@ -13,6 +13,7 @@ import xarray as xr
 from .._version import __version__
 from ..io import write_csv, write_netcdf, write_text
 from ._paper import PaperResult
+from ._report import WHEEL_LABELS, failures_text, report_markdown
 
 __all__ = ["TABLE_COLUMNS", "table_rows", "study_dataset", "write_tables", "failures_text"]
 
@@ -34,8 +35,6 @@ TABLE_COLUMNS = (
 #: Columns `tables.csv` gains at the end with `gradients` (`PaperResult.gradients`):
 #: d(peak ΔQ/Q)/d(mean wind) [1/(m/s)] and d(peak ΔQ/Q)/d(twist slope) [-].
 GRADIENT_COLUMNS = ("d_peak_unloading_d_mean_wind_per_m_s", "d_peak_unloading_d_twist_slope")
-
-WHEEL_LABELS = tuple(f"ws{w}{side}" for w in range(1, 5) for side in ("L", "R"))
 
 
 def _num(x, digits=6):
@@ -203,15 +202,6 @@ def study_dataset(result: PaperResult) -> xr.Dataset:
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
 
 
-def failures_text(result: PaperResult) -> str:
-    if not result.failures:
-        return "no failed runs"
-    return "\n".join(
-        f"run {f['run']} ({f['label']}): reached {f['distance_reached']:.1f} m, {f['reason']}"
-        for f in result.failures
-    )
-
-
 def write_tables(result: PaperResult, out: str | os.PathLike) -> list[Path]:
     """Write `tables.csv`, `paper.nc` and `failures.csv` atomically into `out`."""
     out = Path(out)
@@ -272,7 +262,6 @@ def write_figures(result: PaperResult, out: str | os.PathLike, ds=None) -> list[
 def write_study(result: PaperResult, out: str | os.PathLike, *, figures: bool = True) -> list[Path]:
     """Everything: `tables.csv`, `paper.nc`, `failures.csv`, `timings.txt`, figures and
     `report.md` into `out` (each file atomic)."""
-    from ._report import report_markdown
 
     out = Path(out)
     paths = write_tables(result, out)

@@ -76,7 +76,11 @@ def default_workers() -> int:
 def _init_worker(cache_dir: str | None) -> None:
     """Runs once in every worker process, before its first unit."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
-    import cwjax  # noqa: F401  (float64 on before any array of a unit is unpickled)
+    import jax
+
+    # float64 on before any array of a unit is unpickled (what `import cwjax` does; not
+    # imported here, so that this module does not import the package above it)
+    jax.config.update("jax_enable_x64", True)
 
     from ._compile_cache import enable_compile_cache
 

@@ -12,13 +12,24 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._outputs import WHEEL_LABELS, failures_text
 from ._paper import PaperResult
 
 __all__ = ["report_markdown", "findings"]
 
 #: `RunMetrics` fields of the peak ratios the findings compare
 _DQ, _YQ = "peak_unloading_ratio", "peak_flange_climb_ratio"
+
+#: wheel labels in the order of the 8 wheels (ws1 L, ws1 R, …, ws4 R)
+WHEEL_LABELS = tuple(f"ws{w}{side}" for w in range(1, 5) for side in ("L", "R"))
+
+
+def failures_text(result: PaperResult) -> str:
+    if not result.failures:
+        return "no failed runs"
+    return "\n".join(
+        f"run {f['run']} ({f['label']}): reached {f['distance_reached']:.1f} m, {f['reason']}"
+        for f in result.failures
+    )
 
 
 def _select(result: PaperResult, **match):

@@ -15,15 +15,11 @@ realisations (seed order) for n = 10, 20, 50, 100, … up to N.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import jax
 import numpy as np
 
 from .._checks import check_range
-
-if TYPE_CHECKING:
-    from ._monte_carlo import Peaks
 
 __all__ = [
     "THRESHOLDS",
@@ -70,8 +66,9 @@ def threshold_tag(c: float) -> str:
     return f"{c:.1f}".replace(".", "_")
 
 
-def risk_statistics(peaks: Peaks, *, confidence: float = 0.95) -> dict:
-    """Exceedance statistics of one mean wind's `Peaks`, over the completed runs only.
+def risk_statistics(peaks, *, confidence: float = 0.95) -> dict:
+    """Exceedance statistics of one mean wind's `Peaks` (`cwjax.studies._monte_carlo`),
+    over the completed runs only.
 
     **Returns** dict: `n_samples` (completed runs), `n_failed`; for c in `THRESHOLDS` (tag
     `0_9`, `1_0`) `p_exceed_<tag>` = #(peak ΔQ/Q ≥ c) / n_samples, `ci_low_<tag>`,
@@ -113,7 +110,7 @@ def convergence_ladder(n: int) -> list[int]:
         base *= 10
 
 
-def convergence_table(peaks: Peaks, *, confidence: float = 0.95) -> list[dict]:
+def convergence_table(peaks, *, confidence: float = 0.95) -> list[dict]:
     """The running estimate versus the number of realisations (the convergence check):
     `{"n_runs": n, **risk_statistics(first n realisations in seed order)}` for each n of
     `convergence_ladder(N)`."""

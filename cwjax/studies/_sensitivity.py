@@ -57,7 +57,7 @@ from ..track import PAPER_CASES, balance_cant, curve, twist_faults, with_twist_f
 from ..wind import WindField, seen_by_train, simulate_field
 from ._compile_cache import enable_compile_cache
 from ._scenarios import CASE_DIRECTION, wind_key
-from ._sensitivity_outputs import ranking
+from ._sensitivity_outputs import DIFFERENTIATED, ranking
 from ._sensitivity_point import (
     _VEHICLES,
     DEFAULT_PARAMETERS,
@@ -458,6 +458,16 @@ class SensitivityResult(eqx.Module):
     mode: str
     timings: dict
     point: SensitivityPoint
+
+    def output_row(self, output: str) -> int:
+        """Row of `gradient`/`elasticity` of `output` (`"unloading"`, `"flange_climb"`)."""
+        if output not in DIFFERENTIATED:
+            raise ValueError(f"output = {output!r}; allowed: {', '.join(DIFFERENTIATED)}")
+        return DIFFERENTIATED[output]
+
+    def ranked(self, output: str) -> list[int]:
+        """Parameter indices by decreasing |elasticity| of `output` (`ranking`)."""
+        return ranking(self.elasticity[self.output_row(output)])
 
     def summary(self) -> dict:
         """JSON-ready summary: point, smooth and hard peaks, temperature, rankings."""

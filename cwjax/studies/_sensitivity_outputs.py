@@ -4,12 +4,7 @@ parameters by |elasticity| and the rows of `sensitivity.csv`.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
-
-if TYPE_CHECKING:
-    from ._sensitivity import SensitivityResult
 
 __all__ = ["SENSITIVITY_COLUMNS", "DIFFERENTIATED", "ranking", "sensitivity_rows"]
 
@@ -34,8 +29,9 @@ def ranking(elasticity) -> list[int]:
     return [int(i) for i in np.argsort(-e, kind="stable")]
 
 
-def sensitivity_rows(result: SensitivityResult, output: str = "unloading") -> list[dict]:
-    """CSV rows (`SENSITIVITY_COLUMNS`) for `output` `"unloading"` or `"flange_climb"`,
+def sensitivity_rows(result, output: str = "unloading") -> list[dict]:
+    """CSV rows (`SENSITIVITY_COLUMNS`) of `result` (a `SensitivityResult` of
+    `cwjax.studies._sensitivity`) for `output` `"unloading"` or `"flange_climb"`,
     ranked by decreasing |elasticity|; numbers as `repr(float)` (full precision)."""
     if output not in DIFFERENTIATED:
         raise ValueError(f"output = {output!r}; allowed: {', '.join(DIFFERENTIATED)}")

@@ -27,6 +27,8 @@ import jax
 import numpy as np
 from jax.sharding import Mesh, NamedSharding, PartitionSpec
 
+from ._risk_problem import realisation_peaks
+
 __all__ = ["SEED_AXIS", "seed_mesh", "sharded_peaks"]
 
 SEED_AXIS = "seed"
@@ -54,8 +56,6 @@ def seed_mesh(devices=None) -> Mesh:
 def sharded_peaks(mesh: Mesh, problem):
     """A function `keys (n,) → Peaks (n,)` for `problem` on `mesh`: `n` must be a multiple
     of the mesh size; the outputs are global arrays sharded along the seed axis."""
-    from ._monte_carlo import realisation_peaks
-
     devices = list(mesh.devices.ravel())
     arrays, static = eqx.partition(problem, eqx.is_array)
     local = [eqx.combine(jax.device_put(arrays, d), static) for d in devices]

@@ -21,13 +21,12 @@ import jax.numpy as jnp
 import numpy as np
 
 from .._checks import check_finite, check_positive, check_range, is_concrete
+from ._ramps import smooth_ramp
 
 __all__ = ["TwistFaults", "twist_faults", "paper_twist_faults"]
 
 
 def _ramp(x, blend):
-    from ._layout import smooth_ramp
-
     return smooth_ramp(x, blend)
 
 

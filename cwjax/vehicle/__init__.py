@@ -3,6 +3,7 @@
 See docs/vehicle.md for the formulation and docs/conventions.md for frames and signs.
 """
 
+from . import _kinematics as kinematics
 from . import _state as state
 from ._dynamics import Evaluation as Evaluation
 from ._dynamics import RunInputs as RunInputs
@@ -27,6 +28,7 @@ from ._quasistatic import quasi_static_response as quasi_static_response
 from ._suspension import bump_stop_force as bump_stop_force
 
 __all__ = [
+    "kinematics",
     "state",
     "BumpStop",
     "Evaluation",

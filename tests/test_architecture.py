@@ -1,0 +1,116 @@
+"""The import graph of cwjax (docs/architecture.md): no cycles, counting function-local and
+`TYPE_CHECKING` imports, and the pipeline's arrows pointing down.
+
+The graph is read from the source with `ast` (an independent view of what Python would
+import), so a cycle hidden in a function body is found too.
+"""
+
+from __future__ import annotations
+
+import ast
+import pathlib
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1] / "cwjax"
+
+
+def _modules() -> dict[str, pathlib.Path]:
+    mods = {}
+    for f in ROOT.rglob("*.py"):
+        parts = f.relative_to(ROOT.parent).with_suffix("").parts
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        mods[".".join(parts)] = f
+    return mods
+
+
+def _targets(mods, name, node) -> list[str]:
+    is_pkg = mods[name].name == "__init__.py"
+    pkg = name if is_pkg else name.rsplit(".", 1)[0]
+    if isinstance(node, ast.Import):
+        return [a.name for a in node.names]
+    if node.level:
+        base = pkg.split(".")[: len(pkg.split(".")) - node.level + 1]
+        target = ".".join(base + ([node.module] if node.module else []))
+    else:
+        target = node.module or ""
+    return [f"{target}.{a.name}" if f"{target}.{a.name}" in mods else target for a in node.names]
+
+
+@pytest.fixture(scope="module")
+def graph():
+    mods = _modules()
+    edges = {m: set() for m in mods}
+    for m, f in mods.items():
+        for node in ast.walk(ast.parse(f.read_text(), filename=str(f))):
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                edges[m] |= {t for t in _targets(mods, m, node) if t in mods and t != m}
+    return edges
+
+
+def _cycles(edges) -> list[list[str]]:
+    """Strongly connected components with more than one module (Tarjan)."""
+    index, low, stack, on, out, counter = {}, {}, [], set(), [], [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in edges[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in edges:
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_the_cycle_finder_finds_a_cycle():
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert _cycles({"a": {"b"}, "b": set()}) == []
+
+
+def test_no_import_cycles(graph):
+    assert _cycles(graph) == []
+
+
+@pytest.mark.parametrize(
+    "low, high",
+    [
+        ("cwjax.pipeline", "cwjax.studies"),
+        ("cwjax.solve", "cwjax.pipeline"),
+        ("cwjax.metrics", "cwjax.solve"),
+        ("cwjax.plot", "cwjax.studies"),
+    ],
+)
+def test_arrows_point_down(graph, low, high):
+    """No module of `low` imports anything of `high`."""
+    bad = sorted(
+        (m, t)
+        for m, ts in graph.items()
+        if m == low or m.startswith(low + ".")
+        for t in ts
+        if t == high or t.startswith(high + ".")
+    )
+    assert bad == []
+
+
+def test_solve_uses_public_vehicle_names(graph):
+    bad = sorted(t for t in graph["cwjax.solve._simulate"] if t.startswith("cwjax.vehicle._"))
+    assert bad == []
