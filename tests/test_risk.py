@@ -17,12 +17,12 @@ from cwjax.studies import run_timing, study_field
 from cwjax.studies._monte_carlo import (
     Peaks,
     RiskSpec,
-    _field,
     assemble,
     default_width,
     keys_for,
     quick_risk_layout,
     realisation_bytes,
+    realisation_field,
     risk_problem,
     run_seeds,
 )
@@ -220,7 +220,7 @@ def test_wind_is_the_paper_studys(problem):
     import jax
 
     seeds = np.array([5, 0, 3])
-    field = jax.jit(jax.vmap(lambda k: _field(problem, k).u))
+    field = jax.jit(jax.vmap(lambda k: realisation_field(problem, k).u))
     batched = np.asarray(field(keys_for(seeds, WIND)))
     other = np.asarray(field(keys_for([3, 9, 5], WIND)))
     np.testing.assert_array_equal(other[[2, 0]], batched[[0, 2]])
