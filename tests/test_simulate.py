@@ -163,6 +163,12 @@ def test_bad_input_raises_before_compiling(vehicle, track, monkeypatch):
         cw.simulate(vehicle, track, SPEED, side_loads(1e3, duration=1.0))
     with pytest.raises(ValueError, match="wheelset_mass"):
         cw.simulate(eqx.tree_at(lambda v: v.wheelset_mass, vehicle, 0.0), track, SPEED)
+    # 10 km/s ran and returned ok=True before (issue 14): now refused, range named
+    msg = r"speed = 10000.0 m/s is outside the allowed range \(0, 150\] m/s"
+    with pytest.raises(ValueError, match=msg):
+        cw.simulate(vehicle, track, 1e4)
+    with pytest.raises(TypeError, match=r"vehicle is a NoneType; allowed: a cwjax.vehicle.Vehicle"):
+        cw.simulate(None, track, SPEED)
 
 
 FORWARD = SimulationConfig(constant_step=5e-4, load_ramp=10.0, adjoint="forward")

@@ -22,10 +22,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .._checks import check_positive, check_range, is_concrete
+from .._checks import check_range, is_concrete
 from .._math import safe_sqrt
 from ..metrics import flange_climb_ratio as _flange_climb_ratio
-from ..vehicle import RunInputs, equilibrium, evaluate, kinematics, state
+from ..vehicle import RunInputs, Vehicle, equilibrium, evaluate, kinematics, state
 from ._config import SimulationConfig
 
 __all__ = ["Trajectory", "SimulationError", "simulate", "failure_report", "validate_vehicle"]
@@ -122,8 +122,18 @@ class Trajectory(eqx.Module):
     equilibrium_residual: Any
 
 
+#: Highest train speed `simulate` accepts [m/s] (540 km/h: above any passenger service;
+#: the contact tables and the creep law have not been checked beyond it).
+MAX_SPEED = 150.0
+
+
 def validate_vehicle(vehicle) -> None:
     """Re-run the construction checks of `vehicle` and its sub-Modules (after `tree_at`)."""
+    if not isinstance(vehicle, Vehicle):
+        raise TypeError(
+            f"vehicle is a {type(vehicle).__name__}; allowed: a cwjax.vehicle.Vehicle "
+            "(e.g. cwjax.vehicle.class365_like())"
+        )
     if not is_concrete(vehicle):
         return
     for module in (
@@ -328,7 +338,7 @@ def simulate(vehicle, track, speed, loads=None, *, config: SimulationConfig = _D
     masses or stiffnesses, a track shorter than the vehicle or than the run, loads whose
     time grid does not cover the run.
     """
-    check_positive("speed", speed, "m/s")
+    check_range("speed", speed, "m/s", low=0.0, high=MAX_SPEED, low_inclusive=False)
     validate_vehicle(vehicle)
     # Sizes are static: read them from the concrete leaves (arithmetic inside a trace would
     # give tracers even for constants).
