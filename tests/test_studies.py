@@ -557,6 +557,33 @@ def test_compile_cache_directory_from_env(monkeypatch, tmp_path):
     assert jax.config.jax_compilation_cache_dir
 
 
+def test_open_study_selects_runs_by_description(tmp_path):
+    """`cwjax.io.open_study` reopens paper.nc with the runs selectable by label (issue 14:
+    `ds.sel(mean_wind=22)`), each selection the rows of tables.csv with those labels."""
+    import csv
+
+    from cwjax.io import open_study
+    from cwjax.studies import write_study
+
+    res = _synthetic_result(PaperLayout.quick(), seeds=(0,))
+    write_study(res, tmp_path, figures=False)
+    ds = open_study(tmp_path / "paper.nc")
+    with open(tmp_path / "tables.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    want = [float(r["peak_unloading_ratio"]) for r in rows if r["mean_wind_m_s"] == "22"]
+    got = ds.sel(mean_wind=22.0).peak_unloading_ratio.values
+    np.testing.assert_allclose(got, want, rtol=1e-5)
+    sel = ds.sel(paper_case="A", twist="1:91", scenario="constant")
+    assert sel.sizes["case"] >= 2 and len(want) >= 2
+    assert sorted(sel.mean_wind.values.tolist()) == sorted(
+        float(r["mean_wind_m_s"])
+        for r in rows
+        if r["case"] == "A" and r["twist"] == "1:91" and r["scenario"] == "constant"
+    )
+    assert ds.run.values.tolist() == list(range(len(rows)))
+    assert ds.unloading_ratio.dims == ("case", "distance", "wheel")
+
+
 def test_peak_gradients_mark_the_calm_mean_wind_derivative(monkeypatch):
     """`peak_gradients` returns writable NumPy, d/dU NaN at U = 0 (the turbulence is masked
     there), both values as computed otherwise (the autodiff itself: tests/test_pipeline.py)."""

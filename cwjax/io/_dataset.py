@@ -50,3 +50,26 @@ def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
     return Path(path)
+
+
+#: Run descriptions of a paper-study dataset that `open_study` makes selectable by label.
+STUDY_LEVELS = ("scenario", "paper_case", "mean_wind", "twist", "seed")
+
+
+def open_study(path: str | os.PathLike) -> xr.Dataset:
+    """Open a study's NetCDF (e.g. `paper.nc`) with its runs selectable by description.
+
+    The file stores one `case` dimension (run index) with the run descriptions as
+    coordinates along it; a NetCDF file cannot store an index over them. Here they become
+    a multi-index of `case` (`STUDY_LEVELS` present in the file), the run index is kept as
+    the coordinate `run`, so `ds.sel(mean_wind=22)`, `ds.sel(paper_case="A", twist="1:126")`
+    work. Loaded into memory (the file is closed on return). A file without these
+    coordinates is returned as it is.
+    """
+    with xr.open_dataset(path, engine="h5netcdf") as raw:
+        ds = raw.load()
+    levels = [c for c in STUDY_LEVELS if c in ds.coords and ds[c].dims == ("case",)]
+    if "case" not in ds.dims or not levels:
+        return ds
+    ds = ds.assign_coords(run=("case", ds["case"].values, ds["case"].attrs))
+    return ds.drop_vars("case").set_index(case=levels)
