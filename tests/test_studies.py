@@ -584,6 +584,51 @@ def test_open_study_selects_runs_by_description(tmp_path):
     assert ds.unloading_ratio.dims == ("case", "distance", "wheel")
 
 
+def test_csv_histories_are_the_netcdf_histories(tmp_path):
+    """`--csv-histories` (issue 14 §3): one CSV per run, units in the header, the same
+    numbers as paper.nc."""
+    import csv
+    import dataclasses
+
+    import equinox as eqx
+
+    from cwjax.io import open_study
+    from cwjax.studies import write_study
+    from cwjax.studies._outputs import history_columns
+
+    res = _synthetic_result(PaperLayout.quick(), seeds=(0,))
+    rng = np.random.default_rng(0)  # every wheel and sample different: a mix-up shows
+    m = eqx.tree_at(
+        lambda m: (m.unloading, m.Q),
+        res.metrics,
+        (rng.uniform(size=res.metrics.unloading.shape), rng.uniform(4e4, 6e4, res.metrics.Q.shape)),
+    )
+    res = dataclasses.replace(res, metrics=m)
+    write_study(res, tmp_path, figures=False, histories=True)
+    files = sorted((tmp_path / "histories").glob("run*.csv"))
+    assert len(files) == len(res.scenarios)
+    ds = open_study(tmp_path / "paper.nc")
+    k = 3
+    with open(files[k]) as fh:
+        rows = list(csv.DictReader(fh))
+    assert list(rows[0]) == list(history_columns())
+    assert "vertical_wheel_force_ws1L_N" in rows[0] and "car_roll_rad" in rows[0]
+    assert len(rows) == ds.sizes["distance"]
+    run = ds.isel(case=k)
+    np.testing.assert_allclose([float(r["distance_m"]) for r in rows], ds.distance.values)
+    np.testing.assert_allclose(
+        [float(r["unloading_ratio_ws2R_1"]) for r in rows],
+        run.unloading_ratio.sel(wheel="ws2R").values,
+        rtol=1e-8,
+    )
+    np.testing.assert_allclose(
+        [float(r["vertical_wheel_force_ws4L_N"]) for r in rows],
+        run.vertical_wheel_force.sel(wheel="ws4L").values,
+        rtol=1e-8,
+    )
+    assert res.scenarios[k].case in files[k].name
+
+
 def test_peak_gradients_mark_the_calm_mean_wind_derivative(monkeypatch):
     """`peak_gradients` returns writable NumPy, d/dU NaN at U = 0 (the turbulence is masked
     there), both values as computed otherwise (the autodiff itself: tests/test_pipeline.py)."""

@@ -60,6 +60,14 @@ def register(subparsers) -> None:
             "table in report.md; about 3x the run time)"
         ),
     )
+    p.add_argument(
+        "--csv-histories",
+        action="store_true",
+        help=(
+            "also write one CSV per run into histories/: distance, Q, Y, dQ/Q and Y/Q of "
+            "the 8 wheels, car roll and lateral acceleration (units in the column names)"
+        ),
+    )
     add_workers_argument(p)
     p.set_defaults(func=run)
 
@@ -99,7 +107,14 @@ def run(args: argparse.Namespace) -> int:
         result = paper_study(
             options, vehicle=vehicle, progress=_progress, on_seed=on_seed, workers=workers
         )
-        paths = stage.commit(write_study(result, stage.dir, figures=not args.no_figures))
+        paths = stage.commit(
+            write_study(
+                result,
+                stage.dir,
+                figures=not args.no_figures,
+                histories=args.csv_histories,
+            )
+        )
     wall = time.perf_counter() - t0
     ok = len(result.scenarios) - len(result.failures)
     print(f"cwjax paper: {ok}/{len(result.scenarios)} runs completed in {wall:.1f} s")

@@ -15,7 +15,15 @@ from ..io import write_csv, write_netcdf, write_text
 from ._paper import PaperResult
 from ._report import WHEEL_LABELS, failures_text, report_markdown
 
-__all__ = ["TABLE_COLUMNS", "table_rows", "study_dataset", "write_tables", "failures_text"]
+__all__ = [
+    "TABLE_COLUMNS",
+    "table_rows",
+    "study_dataset",
+    "write_tables",
+    "write_histories",
+    "history_columns",
+    "failures_text",
+]
 
 #: Columns of `tables.csv`, in order (issue 6).
 TABLE_COLUMNS = (
@@ -259,12 +267,57 @@ def write_figures(result: PaperResult, out: str | os.PathLike, ds=None) -> list[
     return paths
 
 
-def write_study(result: PaperResult, out: str | os.PathLike, *, figures: bool = True) -> list[Path]:
-    """Everything: `tables.csv`, `paper.nc`, `failures.csv`, `timings.txt`, figures and
-    `report.md` into `out` (each file atomic)."""
+def history_columns() -> tuple:
+    """Columns of a per-run history CSV (`write_histories`), units in the names."""
+    cols = ["distance_m"]
+    for quantity, unit in (
+        ("vertical_wheel_force", "N"),
+        ("lateral_wheel_force", "N"),
+        ("unloading_ratio", "1"),
+        ("flange_climb_ratio", "1"),
+    ):
+        cols += [f"{quantity}_{w}_{unit}" for w in WHEEL_LABELS]
+    return tuple(cols + ["car_roll_rad", "car_lateral_acceleration_m_s2"])
+
+
+def write_histories(result: PaperResult, out: str | os.PathLike) -> list[Path]:
+    """One CSV per run in `out/histories/`: body-centre distance, Q and Y of the 8 wheels,
+    their ΔQ/Q and Y/Q after the exact 2 m moving average, car roll and lateral
+    acceleration (`history_columns`; the same numbers as paper.nc). Named
+    `run<k>_<scenario>_<case>_U<U>_<twist>_seed<s>.csv`; a failed run's samples past the
+    failure are `nan`."""
+    m = result.metrics
+    cols = history_columns()
+    paths = []
+    for i, s in enumerate(result.scenarios):
+        columns = [np.asarray(m.distance[i], float)]
+        for arr in (m.Q, m.Y, m.unloading, m.flange_climb):
+            a = np.asarray(arr[i], float)
+            columns += [a[:, w] for w in range(a.shape[1])]
+        columns += [np.asarray(m.car_roll[i], float), np.asarray(m.car_lateral_acceleration[i])]
+        data = np.stack(columns, axis=1)
+        rows = [{c: _num(v, 9) for c, v in zip(cols, row, strict=True)} for row in data]
+        twist = s.twist_label.replace(":", "-")
+        name = f"run{i:03d}_{s.scenario}_{s.case}_U{s.mean_wind:g}_{twist}_seed{s.seed}.csv"
+        paths.append(write_csv(Path(out) / "histories" / name, rows, cols))
+    return paths
+
+
+def write_study(
+    result: PaperResult,
+    out: str | os.PathLike,
+    *,
+    figures: bool = True,
+    histories: bool = False,
+) -> list[Path]:
+    """Everything: `tables.csv`, `paper.nc`, `failures.csv`, `timings.txt`, figures,
+    `report.md` and, with `histories`, the per-run CSVs (`write_histories`) into `out`
+    (each file atomic)."""
 
     out = Path(out)
     paths = write_tables(result, out)
+    if histories:
+        paths += write_histories(result, out)
     fig_paths = write_figures(result, out) if figures else []
     paths += fig_paths
     text = report_markdown(result, _layout_text(result), [p.name for p in fig_paths])
