@@ -264,8 +264,11 @@ def _window(settings: CWCSettings, speed):
 def _criterion_jvp(vehicle, track, speed, loads, tangent, config, settings):
     def crit(lo):
         traj = simulate(vehicle, track, speed, lo, config=config)
-        gear = running_gear_unloading(traj.unloading_ratio)
-        sm = metrics.sliding_mean(gear, traj.distance, _window(settings, speed))
+        # exact moving averages from the running integral of Q (the paper study's filter;
+        # a sliding mean of samples aliases the wheelset ringing: docs/metrics.md)
+        q0 = traj.Q0[None, :]
+        mean_q = metrics.window_mean(traj.cumulative_Q, traj.distance, _window(settings, speed))
+        sm = running_gear_unloading((q0 - mean_q) / q0)
         value = metrics.smooth_peak(sm.reshape(-1), settings.temperature, axis=0)
         flat = jnp.argmax(sm.reshape(-1))
         aux = {

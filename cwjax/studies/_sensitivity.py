@@ -1,8 +1,9 @@
 """Sensitivities of the derailment peaks by automatic differentiation (issue 7 §2).
 
 At one operating point (a paper case, a short section of curve around a `+1:N` twist, a
-turbulent cross wind of one seed) the smooth peaks of the 2 m sliding-mean ΔQ/Q and Y/Q
-(`cwjax.metrics.smooth_peak`, log-sum-exp over all samples and wheels, temperature `T`)
+turbulent cross wind of one seed) the smooth peaks of the exact 2 m moving-average ΔQ/Q
+and Y/Q (`cwjax.metrics.run_metrics`, as in the paper study: log-sum-exp over all samples
+and wheels, temperature `T`)
 are differentiated with respect to a flat parameter vector `x`: mean wind, twist
 amplitude, train speed, cant deficiency and vehicle parameters. The map `x → (vehicle,
 track, loads, speed)` is one pure JAX function (`SensitivityProblem.inputs`), so reverse
@@ -184,30 +185,23 @@ class SensitivityProblem(eqx.Module):
         return vehicle, track, loads, speed
 
     def response(self, x, realisation=None, *, forward: bool = False):
-        """Response vector (`OUTPUTS` order) at `x`: smooth and hard peaks of the 2 m
-        sliding-mean ΔQ/Q and Y/Q [-] over all samples and wheels, the wheel track
+        """Response vector (`OUTPUTS` order) at `x`: smooth and hard peaks of the exact 2 m
+        moving-average ΔQ/Q and Y/Q [-] over all samples and wheels, the wheel track
         positions [m] of the hard peaks, `ok` (1.0/0.0), distance reached [m]."""
         vehicle, track, loads, speed = self.inputs(x, realisation)
         config = self.forward_config if forward else self.config
         traj = simulate(vehicle, track, speed, loads, config=config)
-        d = traj.distance
-        dq = metrics.sliding_mean(traj.unloading_ratio, d, self.point.window)
-        yq = metrics.sliding_mean(traj.flange_climb_ratio, d, self.point.window)
-        temp = self.point.temperature
-        offsets = jnp.repeat(traj.wheelset_offset, 2)
-
-        def at(sig):
-            flat = jnp.argmax(sig.reshape(-1))
-            return d[flat // 8] + offsets[flat % 8]
-
+        # the exact 2 m moving averages of the paper study (running integrals of the
+        # solve: no aliasing of the wheelset ringing at the twist; docs/metrics.md)
+        m = metrics.run_metrics(traj, self.point.window, self.point.temperature)
         return jnp.stack(
             [
-                metrics.smooth_peak(dq.reshape(-1), temp),
-                metrics.smooth_peak(yq.reshape(-1), temp),
-                jnp.max(dq),
-                jnp.max(yq),
-                jax.lax.stop_gradient(at(dq)),
-                jax.lax.stop_gradient(at(yq)),
+                m.smooth_peak_unloading_ratio,
+                m.smooth_peak_flange_climb_ratio,
+                m.peak_unloading_ratio,
+                m.peak_flange_climb_ratio,
+                jax.lax.stop_gradient(m.peak_unloading_at),
+                jax.lax.stop_gradient(m.peak_flange_climb_at),
                 traj.ok.astype(float),
                 jax.lax.stop_gradient(traj.distance_reached),
             ]
