@@ -629,6 +629,28 @@ def test_csv_histories_are_the_netcdf_histories(tmp_path):
     assert res.scenarios[k].case in files[k].name
 
 
+def test_quick_outputs_say_quick(tmp_path):
+    """Every output of a quick run says so (issue 14 §6): report title, NetCDF title and
+    attrs; a full run's do not. The risk study's quick layout is flagged the same way."""
+    import dataclasses
+
+    import xarray as xr
+
+    from cwjax.studies import RiskSpec, quick_risk_layout, write_study
+
+    res = _synthetic_result(PaperLayout.quick(), seeds=(0,))
+    for quick in (True, False):
+        r = dataclasses.replace(res, options=dataclasses.replace(res.options, quick=quick))
+        out = tmp_path / str(quick)
+        write_study(r, out, figures=False)
+        title = (out / "report.md").read_text().splitlines()[0]
+        with xr.open_dataset(out / "paper.nc") as ds:
+            nc_title, nc_quick = ds.attrs["title"], int(ds.attrs["quick"])
+        assert ("QUICK" in title) == quick and ("QUICK" in nc_title) == quick
+        assert nc_quick == int(quick)
+    assert RiskSpec(layout=quick_risk_layout()).quick and not RiskSpec().quick
+
+
 def test_peak_gradients_mark_the_calm_mean_wind_derivative(monkeypatch):
     """`peak_gradients` returns writable NumPy, d/dU NaN at U = 0 (the turbulence is masked
     there), both values as computed otherwise (the autodiff itself: tests/test_pipeline.py)."""

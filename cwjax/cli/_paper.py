@@ -117,7 +117,8 @@ def run(args: argparse.Namespace) -> int:
         )
     wall = time.perf_counter() - t0
     ok = len(result.scenarios) - len(result.failures)
-    print(f"cwjax paper: {ok}/{len(result.scenarios)} runs completed in {wall:.1f} s")
+    quick = " (QUICK run: reduced matrix and track)" if args.quick else ""
+    print(f"cwjax paper{quick}: {ok}/{len(result.scenarios)} runs completed in {wall:.1f} s")
     print(f"failures: {failures_text(result)}")
     for p in paths:
         print(f"wrote {p}")

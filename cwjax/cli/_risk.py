@@ -161,8 +161,9 @@ def run(args: argparse.Namespace) -> int:
         paths = stage.commit(write_risk(result, stage.dir, figures=not args.no_figures))
     wall = time.perf_counter() - t0
     runs = len(spec.mean_winds) * spec.samples
+    quick = " (QUICK layout)" if spec.quick else ""
     print(
-        f"cwjax risk: {runs} realisations ({len(result.failures)} failed) in {wall:.1f} s, "
+        f"cwjax risk{quick}: {runs} realisations ({len(result.failures)} failed) in {wall:.1f} s, "
         f"{runs / wall:.3g} runs/s"
     )
     for u in result.stats:

@@ -196,7 +196,8 @@ def study_dataset(result: PaperResult) -> xr.Dataset:
         **case_coords,
     }
     attrs = {
-        "title": "cwjax paper study (Baker, Bouferrouk, Perez & Iwnicki)",
+        "title": "cwjax paper study (Baker, Bouferrouk, Perez & Iwnicki)"
+        + (" (QUICK run)" if result.options.quick else ""),
         "layout": _layout_text(result),
         "cwjax_version": __version__,
         "quick": int(result.options.quick),

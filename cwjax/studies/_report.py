@@ -386,7 +386,8 @@ def report_markdown(result: PaperResult, layout_text: str, figures=()) -> str:
     opt = result.options
     t = result.timings
     lines = [
-        "# cwjax paper study: cross-wind derailment risk (Baker, Bouferrouk, Perez & Iwnicki)",
+        "# cwjax paper study: cross-wind derailment risk (Baker, Bouferrouk, Perez & Iwnicki)"
+        + (" — QUICK RUN" if opt.quick else ""),
         "",
         f"{'**Quick run** (reduced matrix and track). ' if opt.quick else ''}"
         f"{len(result.scenarios)} runs, seeds {', '.join(str(s) for s in opt.seeds)}; "

@@ -216,7 +216,8 @@ def risk_dataset(result: RiskResult):
     }
     s = spec.scenario(winds[0])
     attrs = {
-        "title": "cwjax Monte Carlo overturning risk",
+        "title": "cwjax Monte Carlo overturning risk" + (" (QUICK layout)" if spec.quick else ""),
+        "quick": int(spec.quick),
         "case": spec.case,
         "twist": f"±1:{spec.twist_ratio:g}",
         "train_speed_m_s": s.speed,

@@ -120,6 +120,11 @@ class RiskSpec:
         object.__setattr__(self, "seed", int(self.seed))
 
     @property
+    def quick(self) -> bool:
+        """True on `quick_risk_layout()` (a fast look: its numbers are not the study's)."""
+        return self.layout == quick_risk_layout()
+
+    @property
     def seeds(self) -> np.ndarray:
         return np.arange(self.seed, self.seed + self.samples, dtype=np.int64)
 
