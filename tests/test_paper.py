@@ -82,8 +82,13 @@ def test_csv_schema(quick):
             float(r[k])
             for k in ("peak_unloading_ratio", "unloading_full_length_m", "peak_flange_climb_ratio")
         )
-        assert 0.0 < dq < 2.0 and 0.0 < yq < 1.2 and full >= 0.0
+        assert np.isfinite(dq) and np.isfinite(yq) and full >= 0.0
         assert (full > 0) == (dq >= 1.0)  # a full-unloading length only where ΔQ/Q reaches 1
+    # physics, not bands: a 22 m/s cross wind towards the unloaded side unloads the windward
+    # wheels more than no wind, in both cases (the wind moment adds to the curving moment)
+    peak = {(r["case"], float(r["mean_wind_m_s"])): float(r["peak_unloading_ratio"]) for r in rows}
+    for case in ("A", "C"):
+        assert peak[(case, 22.0)] > peak[(case, 0.0)] + 0.05, case
 
 
 def test_netcdf_has_units_and_dims(quick):
@@ -117,7 +122,42 @@ def test_report_has_tables_and_findings(quick):
         "Cant deficiency is much worse",
     ):
         assert part in text
-    assert "| **yes** |" in text or "| **no** |" in text
+    # two verdicts recomputed here from tables.csv, independently of cwjax.studies._report
+    rows = _csv_rows(out / "tables.csv")
+    const = [r for r in rows if r["scenario"] == "constant"]
+    dq = {(r["case"], r["twist"], float(r["mean_wind_m_s"])): r for r in const}
+    winds = sorted({k[2] for k in dq})
+    pairs = sorted({k[:2] for k in dq})
+    rises = True
+    for c, n in pairs:
+        v = [float(dq[(c, n, u)]["peak_unloading_ratio"]) for u in winds]
+        rises &= all(b >= a - 1e-9 for a, b in zip(v[:-1], v[1:], strict=True))
+    ddq = np.mean(
+        [
+            float(dq[(c, n, winds[-1])]["peak_unloading_ratio"])
+            - float(dq[(c, n, winds[0])]["peak_unloading_ratio"])
+            for c, n in pairs
+        ]
+    )
+    dyq = np.mean(
+        [
+            float(dq[(c, n, winds[-1])]["peak_flange_climb_ratio"])
+            - float(dq[(c, n, winds[0])]["peak_flange_climb_ratio"])
+            for c, n in pairs
+        ]
+    )
+    for finding, holds in (
+        ("Higher mean wind raises the risk", rises),
+        ("ΔQ/Q reacts far more to wind than Y/Q", ddq >= 2.0 * abs(dyq)),
+    ):
+        line = next(x for x in text.splitlines() if x.startswith(f"| {finding}"))
+        assert ("| **yes** |" in line) == bool(holds), (finding, line)
+        assert ("| **no** |" in line) == (not holds), (finding, line)
+
+
+def _csv_rows(path):
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
 
 
 @pytest.fixture(scope="module")

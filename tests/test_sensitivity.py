@@ -132,7 +132,9 @@ def test_tornado_plot_order(result):
     fig = plot_tornado(result)
     for ax, j in zip(fig.axes, (0, 1), strict=True):
         labels = [t.get_text() for t in ax.get_yticklabels()]
-        expected = [NAMES[i] for i in sens.ranking(result.elasticity[j])]
+        # the order recomputed here (not the ranking() the plot uses): decreasing |e|
+        e = np.abs(np.asarray(result.elasticity[j], float))
+        expected = [NAMES[i] for i in sorted(range(len(NAMES)), key=lambda i: -e[i])]
         assert labels[::-1] == expected  # largest |elasticity| on top
 
 
