@@ -22,4 +22,5 @@ from ._steps import aero_loads as aero_loads
 from ._steps import exposed_wind as exposed_wind
 from ._steps import layout_track as layout_track
 from ._steps import run_track as run_track
+from ._steps import wind_factors as wind_factors
 from ._steps import wind_field as wind_field

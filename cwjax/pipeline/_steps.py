@@ -22,16 +22,34 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 import numpy as np
+import scipy.fft
 
 from .._checks import is_concrete
 from ..aero import AeroLoads, unsteady_loads
 from ..track import Track, curve, twist_faults, with_twist_faults
-from ..wind import ShelterExit, UniformWind, WindField, WithOnset, seen_by_train, simulate_field
+from ..wind import (
+    ShelterExit,
+    SpectralFactors,
+    UniformWind,
+    WindField,
+    WithOnset,
+    seen_by_train,
+    simulate_field,
+    spectral_factors,
+    synthesize,
+)
 from ._layout import twist_places
 from ._params import RunParams
 from ._spec import RunSpec
 
-__all__ = ["layout_track", "run_track", "wind_field", "exposed_wind", "aero_loads"]
+__all__ = [
+    "layout_track",
+    "run_track",
+    "wind_factors",
+    "wind_field",
+    "exposed_wind",
+    "aero_loads",
+]
 
 
 def layout_track(layout, scenario: str, direction: str, radius, applied_cant, twist_slope):
@@ -66,11 +84,33 @@ def run_track(spec: RunSpec, p: RunParams) -> Track:
     )
 
 
-def wind_field(spec: RunSpec, p: RunParams) -> WindField | None:
-    """The turbulent field of the run, or `None` for `spec.wind == "steady"`."""
+def wind_factors(spec: RunSpec, p: RunParams) -> SpectralFactors:
+    """The seed-independent spectral factors of the run's field at `p.mean_wind` > 0 (what
+    `wind_field` factorises; computed once and shared by many keys, e.g. a Monte Carlo
+    study: `wind_field(spec, p, factors=...)`)."""
+    lay = spec.layout
+    return spectral_factors(
+        spec.field_positions,
+        lay.wind_dt,
+        p.mean_wind,
+        n_fft=int(scipy.fft.next_fast_len(spec.n_field_times)),
+        max_frequency=lay.max_frequency,
+    )
+
+
+def wind_field(spec: RunSpec, p: RunParams, factors=None) -> WindField | None:
+    """The turbulent field of the run, or `None` for `spec.wind == "steady"`.
+
+    With `factors` (`wind_factors` at the same mean wind, > 0) only the synthesis for
+    `p.key` runs (`cwjax.wind.synthesize`): the same field `simulate_field` gives, to
+    rounding, at a fraction of the cost."""
     if spec.wind == "steady":
         return None
     lay = spec.layout
+    if factors is not None:
+        turb = synthesize(p.prng_key, factors, spec.n_field_times)
+        times = jnp.arange(spec.n_field_times, dtype=float) * lay.wind_dt
+        return WindField(factors.positions, times, factors.mean_speed + turb, factors.mean_speed)
     u = jnp.asarray(p.mean_wind, dtype=float)
     calm = u <= 0.0
     u_safe = jnp.where(calm, 1.0, u)

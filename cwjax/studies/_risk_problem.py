@@ -1,11 +1,17 @@
 """One realisation of the Monte Carlo risk study as a pure function of its key.
 
 `RiskSpec` (what to run), `risk_problem` (everything the realisations at one mean wind
-share: vehicle, coefficients, track, the seed-independent spectral factors of U, the run
-timing), `Peaks` (per-realisation results) and `realisation_peaks` (a `vmap` of one
-realisation — field synthesis with the shared factors → loads → `cwjax.pipeline.solve_run`
-— inside one `jit`). The study around it (blocks, workers, statistics):
-`cwjax.studies._monte_carlo`.
+share: a `cwjax.pipeline` run — `RunSpec`, `RunParams` — and the seed-independent
+spectral factors of U), `Peaks` (per-realisation results) and `realisation_peaks` (a
+`vmap` over the keys of one realisation — the pipeline's field from the shared factors →
+`aero_loads` → `run_track` → `solve_run` — inside one `jit`): the Monte Carlo study is
+"vary `RunParams.key`, reduce the peaks to exceedance statistics". The study around it
+(blocks, workers, statistics): `cwjax.studies._monte_carlo`.
+
+Against the code before the pipeline (2026-12-18), the same seeds give the same peaks to
+rounding: ΔQ/Q identical, Y/Q within 2e-7 on the quick layout. The loads now see the speed
+as a traced leaf (it was a compile-time constant), which XLA rounds differently; the
+adaptive steps amplify that, as they do the vmap-width effect of `_monte_carlo`.
 """
 
 from __future__ import annotations
@@ -18,16 +24,25 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
-import scipy.fft
 
 from .._checks import check_range
 from ..aero import class365_leading_car
+from ..pipeline import (
+    RunParams,
+    RunSpec,
+    aero_loads,
+    key_leaf,
+    run_track,
+    solve_run,
+    wind_factors,
+    wind_field,
+)
 from ..track import PAPER_CASES
 from ..vehicle import class365_like
-from ..wind import WindField, spectral_factors, synthesize
-from ._scenarios import PaperLayout, paper_scenarios, scenario_track, wind_key
-from ._sweep import _member, settings_for
-from ._winds import run_timing, scenario_loads
+from ..wind import WindField
+from ._scenarios import PaperLayout, paper_scenarios, wind_key
+from ._sweep import SweepSettings
+from ._winds import run_timing, scenario_params, scenario_spec
 
 __all__ = [
     "DEFAULT_WINDS",
@@ -42,6 +57,7 @@ __all__ = [
     "Peaks",
     "PEAK_FIELDS",
     "batch_peaks",
+    "realisation_params",
     "realisation_field",
     "realisation_loads",
     "realisation_peaks",
@@ -167,37 +183,66 @@ class StaticTiming:
 
 
 class RiskProblem(eqx.Module):
-    """Everything the realisations at one mean wind share (everything but the key).
+    """Everything the realisations at one mean wind share (everything but the key): one
+    run of the pipeline (`cwjax.pipeline`) and the spectral factors of its mean wind.
 
-    **Fields**: `vehicle`, `coefficients`, `track`, `factors` (`SpectralFactors` of U),
-    `speed` [m/s], `wind` U [m/s]; static (the same for every U, so one compile serves all
-    winds): `scenario` (with `mean_wind = 0`), `layout`, `timing` (`StaticTiming`), `n_times`
-    (samples of the wind field), `settings` (`SweepSettings`).
+    **Fields**: `params` (`RunParams` of the scenario at U; each realisation replaces its
+    `key`), `factors` (`SpectralFactors` of U), `track` (`run_track(spec, params)`,
+    evaluated once outside the compiled block, as the paper study does: built inside it,
+    XLA rounds the vector field differently and the adaptive steps amplify that to ≈ 7e-6
+    in the peaks); static `spec` (`RunSpec`: the same for every U, so one compile serves
+    all winds — U is the leaf `params.mean_wind`). The properties (`vehicle`,
+    `coefficients`, `speed`, `wind`, `layout`, `timing`, `n_times`, `settings`) read them.
     """
 
-    vehicle: Any
-    coefficients: Any
-    track: Any
+    params: RunParams
     factors: Any
-    speed: Any
-    wind: Any
-    scenario: Any = eqx.field(static=True)
-    layout: PaperLayout = eqx.field(static=True)
-    timing: StaticTiming = eqx.field(static=True)
-    n_times: int = eqx.field(static=True)
-    settings: Any = eqx.field(static=True)
+    track: Any
+    spec: RunSpec = eqx.field(static=True)
 
     @property
     def mean_wind(self) -> float:
-        return float(self.wind)
+        return float(self.params.mean_wind)
+
+    @property
+    def wind(self):
+        return self.params.mean_wind
+
+    @property
+    def vehicle(self):
+        return self.params.vehicle
+
+    @property
+    def coefficients(self):
+        return self.params.coefficients
+
+    @property
+    def speed(self):
+        return self.params.speed
+
+    @property
+    def layout(self) -> PaperLayout:
+        return self.spec.layout
+
+    @property
+    def timing(self) -> RunSpec:
+        """The run's grids (`start`, `end`, `max_duration`, `load_times`, … of the spec)."""
+        return self.spec
+
+    @property
+    def n_times(self) -> int:
+        return self.spec.n_field_times
+
+    @property
+    def settings(self) -> SweepSettings:
+        return SweepSettings(self.spec.config, self.spec.layout.window, self.spec.temperature)
 
 
 def risk_problem(spec: RiskSpec, mean_wind: float, *, vehicle=None, coefficients=None):
     """`RiskProblem` of `spec` at `mean_wind` [m/s] (concrete; checks run before any compile).
 
     The spectral factors are those `study_field` (so `cwjax.wind.simulate_field`) uses for
-    the same layout, run timing and U: positions every `wind_spacing` below the track
-    length, `n_fft = next_fast_len(n_t)`, the layout's `wind_dt` and band.
+    the same layout, run timing and U (`cwjax.pipeline.wind_factors`).
     """
     if float(mean_wind) not in spec.mean_winds:
         raise ValueError(f"mean_wind = {mean_wind!r} m/s is not one of {spec.mean_winds} m/s")
@@ -206,29 +251,13 @@ def risk_problem(spec: RiskSpec, mean_wind: float, *, vehicle=None, coefficients
     layout = spec.layout
     s = spec.scenario(float(mean_wind))
     timing = run_timing(layout, vehicle, coefficients, [s])
-    positions = np.arange(0.0, layout.length - 1e-9, layout.wind_spacing)
-    n_times = int(round(timing.field_duration / layout.wind_dt)) + 1
-    factors = spectral_factors(
-        positions,
-        layout.wind_dt,
-        float(mean_wind),
-        n_fft=int(scipy.fft.next_fast_len(n_times)),
-        max_frequency=layout.max_frequency,
-    )
+    run_spec = scenario_spec(s, layout, timing)
+    params = scenario_params(s, vehicle, coefficients)
     return RiskProblem(
-        vehicle=vehicle,
-        coefficients=coefficients,
-        track=scenario_track(s, layout),
-        factors=factors,
-        speed=jnp.asarray(s.speed, float),
-        wind=jnp.asarray(float(mean_wind)),
-        # the compiled function must not depend on U: the static scenario carries U = 0 (its
-        # loads use only the scenario kind and speed), U itself is the array leaf `wind`
-        scenario=dataclasses.replace(s, mean_wind=0.0),
-        layout=layout,
-        timing=StaticTiming(timing),
-        n_times=n_times,
-        settings=settings_for(timing, layout),
+        params=params,
+        factors=wind_factors(run_spec, params),
+        track=run_track(run_spec, params),
+        spec=run_spec,
     )
 
 
@@ -269,28 +298,33 @@ _METRIC_OF = {
 }
 
 
+def realisation_params(problem: RiskProblem, key) -> RunParams:
+    """The problem's `RunParams` with the turbulence `key` of one realisation."""
+    return eqx.tree_at(lambda p: p.key, problem.params, key_leaf(key))
+
+
 def realisation_field(problem: RiskProblem, key) -> WindField:
-    """`U + u'` for one key: `simulate_field`'s synthesis with the precomputed factors."""
-    f = problem.factors
-    turb = synthesize(key, f, problem.n_times)
-    times = jnp.arange(problem.n_times, dtype=float) * problem.layout.wind_dt
-    return WindField(f.positions, times, f.mean_speed + turb, f.mean_speed)
+    """`U + u'` for one key: the pipeline's field from the precomputed factors."""
+    return wind_field(problem.spec, realisation_params(problem, key), factors=problem.factors)
 
 
 def realisation_loads(problem: RiskProblem, key):
-    field = realisation_field(problem, key)
-    return scenario_loads(
-        problem.scenario, problem.layout, problem.timing, field, problem.coefficients
-    )
+    """`AeroLoads` of one realisation (`cwjax.pipeline.aero_loads` of its field)."""
+    p = realisation_params(problem, key)
+    return aero_loads(problem.spec, p, wind_field(problem.spec, p, factors=problem.factors))
 
 
 def _one(problem: RiskProblem, key) -> Peaks:
-    m = _member(
-        problem.vehicle,
+    spec, p = problem.spec, realisation_params(problem, key)
+    loads = aero_loads(spec, p, wind_field(spec, p, factors=problem.factors))
+    m = solve_run(
+        p.vehicle,
         problem.track,
-        realisation_loads(problem, key),
-        problem.speed,
-        problem.settings,
+        loads,
+        p.speed,
+        spec.config,
+        spec.layout.window,
+        spec.temperature,
     )
     return Peaks(**{name: getattr(m, _METRIC_OF.get(name, name)) for name in PEAK_FIELDS})
 
