@@ -261,3 +261,21 @@ def test_gradients_through_a_wheel_lift(vehicle, gradient):
         print(f"param {i}: autodiff {grad[i]:.8e}, FD rel. errors at r = 1e-4, 1e-5: {errors}")
         assert errors[1] <= 1e-4
         assert errors[1] <= 1e-6 or errors[1] <= errors[0] / 30.0
+
+
+def test_a_diffrax_solver_object_is_the_named_solver(vehicle, track):
+    """`SimulationConfig(solver=diffrax.Tsit5())` (what `RunSpec.paper(solver=...)` passes)
+    runs the same solver as `"tsit5"`: the same trajectory bit for bit."""
+    import dataclasses
+
+    import diffrax
+
+    cfg = dataclasses.replace(CONFIG, solver=diffrax.Tsit5())
+    a = cw.simulate(vehicle, track, SPEED, side_loads(2e4), config=CONFIG)
+    b = cw.simulate(vehicle, track, SPEED, side_loads(2e4), config=cfg)
+    np.testing.assert_array_equal(np.asarray(a.Q), np.asarray(b.Q))
+    assert cw.RunSpec.paper("A", quick=True, solver=diffrax.Dopri5()).config.solver == (
+        diffrax.Dopri5()
+    )
+    with pytest.raises(ValueError, match=r"solver = 'rk4'; allowed"):
+        SimulationConfig(solver="rk4")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import diffrax
 import equinox as eqx
 
 __all__ = ["SimulationConfig", "SOLVERS", "ADJOINTS"]
@@ -15,7 +16,10 @@ class SimulationConfig(eqx.Module):
 
     **Fields**
     - `solver`: `"tsit5"` (default, explicit adaptive Runge–Kutta 5(4)), `"dopri5"`,
-      `"dopri8"`, or the implicit (L-stable ESDIRK) `"kvaerno5"`, `"kvaerno3"`.
+      `"dopri8"`, or the implicit (L-stable ESDIRK) `"kvaerno5"`, `"kvaerno3"`; or any
+      diffrax ODE solver object (`diffrax.Tsit5()`, `diffrax.Kvaerno5(root_finder=…)`:
+      what `cwjax.RunSpec.paper(solver=…)` passes on). It must be hashable (it is part of
+      the compiled function's key).
     - `rtol`, `atol`: adaptive step-size tolerances (PID controller). The stiff wheel–rail
       contact limits explicit solvers by stability, not accuracy, so tighter tolerances cost
       little extra.
@@ -43,7 +47,7 @@ class SimulationConfig(eqx.Module):
     - `equilibrium_iterations`: Newton steps of the initial equilibrium.
     """
 
-    solver: str = eqx.field(static=True, default="tsit5")
+    solver: str | diffrax.AbstractSolver = eqx.field(static=True, default="tsit5")
     rtol: float = eqx.field(static=True, default=1e-6)
     atol: float = eqx.field(static=True, default=1e-8)
     pcoeff: float = eqx.field(static=True, default=0.3)
@@ -62,8 +66,18 @@ class SimulationConfig(eqx.Module):
     equilibrium_iterations: int = eqx.field(static=True, default=25)
 
     def __check_init__(self):
-        if self.solver not in SOLVERS:
-            raise ValueError(f"solver = {self.solver!r}; allowed: {SOLVERS}")
+        if isinstance(self.solver, diffrax.AbstractSolver):
+            try:
+                hash(self.solver)
+            except TypeError as err:
+                raise ValueError(
+                    f"solver = {type(self.solver).__name__}(…) is not hashable; allowed: a "
+                    "hashable diffrax solver (its settings are part of the compiled key)"
+                ) from err
+        elif self.solver not in SOLVERS:
+            raise ValueError(
+                f"solver = {self.solver!r}; allowed: {SOLVERS} or a diffrax solver object"
+            )
         if self.adjoint not in ADJOINTS:
             raise ValueError(f"adjoint = {self.adjoint!r}; allowed: {ADJOINTS}")
         for name in ("rtol", "atol", "dt0", "output_spacing", "steps_per_second", "min_speed"):

@@ -147,6 +147,8 @@ def validate_vehicle(vehicle) -> None:
 
 
 def _solver(name):
+    if isinstance(name, diffrax.AbstractSolver):
+        return name
     return {
         "tsit5": diffrax.Tsit5,
         "dopri5": diffrax.Dopri5,
