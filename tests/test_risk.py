@@ -181,7 +181,7 @@ def test_outputs_report_failures(tmp_path):
         cw.aero.class365_leading_car(),
         [spec.scenario(10.0)],
     )
-    from cwjax.studies._monte_carlo import StaticTiming
+    from cwjax.studies._winds import scenario_spec
 
     result = assemble(
         spec,
@@ -190,7 +190,7 @@ def test_outputs_report_failures(tmp_path):
         timings={"total_s": 1.0},
         width=2,
         devices=1,
-        timing=StaticTiming(timing),
+        timing=scenario_spec(spec.scenario(10.0), spec.layout, timing),
     )
     write_risk(result, tmp_path, figures=True)
     lines = (tmp_path / "risk.csv").read_text().splitlines()

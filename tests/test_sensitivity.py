@@ -16,6 +16,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+import cwjax.studies._exceedance as exc
 import cwjax.studies._fd_ladder as ladder
 import cwjax.studies._sensitivity as sens
 from cwjax.studies._sensitivity import OUTPUTS, sensitivity_problem, sensitivity_study
@@ -208,7 +209,7 @@ def test_monte_carlo_exceedance_gradient_matches_fd(problem, result):
     reals = [problem.realisation, sens.realisation(problem, POINT.seed + 1)]
     i = NAMES.index("mean_wind")
     c, tau = float(result.response[0]), 0.05
-    mc = sens.exceedance_probability(problem, reals, c, tau, mode="forward", which=[i])
+    mc = exc.exceedance_probability(problem, reals, c, tau, mode="forward", which=[i])
     assert 0.0 < mc["probability"] < 1.0
     np.testing.assert_allclose(mc["member_gradients"][0, i], result.gradient[0, i], rtol=1e-12)
     x0 = problem.x0
@@ -218,8 +219,8 @@ def test_monte_carlo_exceedance_gradient_matches_fd(problem, result):
     up[i] += h
     down[i] -= h
     fd = (
-        sens.exceedance_probability_value(problem, reals, c, tau, up, mode="forward")
-        - sens.exceedance_probability_value(problem, reals, c, tau, down, mode="forward")
+        exc.exceedance_probability_value(problem, reals, c, tau, up, mode="forward")
+        - exc.exceedance_probability_value(problem, reals, c, tau, down, mode="forward")
     ) / (2 * h)
     e = mc["gradient"][i] * x0[i] / mc["probability"]
     print(f"dP/dU autodiff {mc['gradient'][i]:.8e} FD {fd:.8e}")
@@ -251,7 +252,7 @@ def test_bad_input_raises_before_compiling(problem, result, monkeypatch):
     with pytest.raises(ValueError, match="relative step of speed"):
         sensitivity_study(problem, mode="forward", relative_steps={"speed": 0.5})
     with pytest.raises(ValueError, match="tau"):
-        sens.exceedance_probability(problem, [problem.realisation], 0.5, 0.0)
+        exc.exceedance_probability(problem, [problem.realisation], 0.5, 0.0)
     with pytest.raises(ValueError, match="relative step"):
         ladder.fd_ladder(problem, result, (1e-4, 0.5))
     with pytest.raises(ValueError, match="empty"):

@@ -19,19 +19,6 @@ from ._common import (
 from ._workers import add_workers_argument, workers_from
 
 DEFAULT_SPEEDS_KMH = (120.0, 140.0, 160.0, 180.0, 200.0)
-DETAIL_COLUMNS = (
-    "train_speed_kmh",
-    "critical_wind_m_s",
-    "wind_model",
-    "method",
-    "seed",
-    "converged",
-    "evaluations",
-    "newton_steps",
-    "bisection_steps",
-    "peak",
-    "wall_s",
-)
 
 
 def register(subparsers) -> None:
@@ -158,7 +145,7 @@ def write_outputs(out: Path, rows, details, settings_dict, figure=True) -> list[
     """`cwc.csv` (exactly the four CSV columns), `cwc_details.csv`, `cwc_settings.json` and
     (optionally) `cwc.png`, all written atomically. Returns the paths written."""
     from ..io import write_csv, write_text
-    from ..studies._cwc import CSV_COLUMNS
+    from ..studies._cwc import CSV_COLUMNS, DETAIL_COLUMNS
 
     out = Path(out)
     paths = [

@@ -191,19 +191,20 @@ def run(args: argparse.Namespace, *, point=None) -> int:
         raise ValueError(f"--fd-step = {args.fd_step:g}; allowed range [1e-08, 0.1]")
     ladder = None if args.fd_ladder is None else _ladder_steps(args.fd_ladder)
     workers = workers_from(args)
-    from ..studies import _sensitivity as sens
+    from ..studies import _exceedance as exc
 
     t0 = time.perf_counter()
     point = point_from_args(args) if point is None else point
     names = _parameters(args.parameters)
     if args.mc_seeds:
-        sens.check_exceedance_options(args.mc_threshold, args.mc_tau)
+        exc.check_exceedance_options(args.mc_threshold, args.mc_tau)
     with OutputFolder(args.out) as stage:  # checked before anything compiles
         return _run(args, point, names, ladder, workers, stage, t0)
 
 
 def _run(args, point, names, ladder, workers, stage, t0) -> int:
     from ..io import write_csv, write_text
+    from ..studies import _exceedance as exc
     from ..studies import _sensitivity as sens
     from ..studies._sensitivity_outputs import SENSITIVITY_COLUMNS, sensitivity_rows
 
@@ -239,7 +240,7 @@ def _run(args, point, names, ladder, workers, stage, t0) -> int:
         seeds = list(range(point.seed, point.seed + args.mc_seeds))
         _progress(f"Monte Carlo exceedance over seeds {seeds[0]}..{seeds[-1]}")
         reals = [sens.realisation(problem, s) for s in seeds]
-        mc = sens.exceedance_probability(
+        mc = exc.exceedance_probability(
             problem, reals, args.mc_threshold, args.mc_tau, mode=args.mode
         )
         summary["monte_carlo"] = {

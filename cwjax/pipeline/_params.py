@@ -26,7 +26,7 @@ import numpy as np
 from .._checks import check_range, is_concrete
 from .._types import Array, Float
 from ..aero import class365_leading_car
-from ..track import PAPER_CASES
+from ..track import PAPER_CASES, balance_cant
 from ..vehicle import class365_like
 from ._layout import wind_key
 
@@ -94,8 +94,6 @@ class RunParams(eqx.Module):
     @property
     def applied_cant(self):
         """Applied cant magnitude E = G V²/(g R) − D [m] (`cwjax.track.balance_cant`)."""
-        from ..track import balance_cant
-
         return balance_cant(self.radius, self.speed) - self.cant_deficiency
 
     @classmethod

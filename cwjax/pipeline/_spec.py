@@ -159,11 +159,6 @@ class RunSpec(eqx.Module):
         if min_speed is None:
             min_speed = min(float(c.speed) for c in PAPER_CASES.values())
         check_range("min_speed", min_speed, "m/s", low=1.0, high=150.0)
-        for name in ("start", "end", "max_steps", "output_spacing"):
-            if name in solver_options:
-                raise ValueError(
-                    f"{name} is set by the spec (layout and min_speed), not a solver option"
-                )
         timing = RunTiming(layout, vehicle, coefficients, [min_speed])
         return cls.from_timing(
             timing,

@@ -6,6 +6,7 @@ from ._cwc import CWCSettings as CWCSettings
 from ._cwc import characteristic_wind_curves as characteristic_wind_curves
 from ._cwc import critical_wind as critical_wind
 from ._cwc import cwc_layout as cwc_layout
+from ._exceedance import exceedance_probability as exceedance_probability
 from ._monte_carlo import Peaks as Peaks
 from ._monte_carlo import RiskResult as RiskResult
 from ._monte_carlo import RiskSpec as RiskSpec
@@ -39,7 +40,6 @@ from ._scenarios import Scenario as Scenario
 from ._scenarios import paper_scenarios as paper_scenarios
 from ._scenarios import scenario_track as scenario_track
 from ._scenarios import wind_key as wind_key
-from ._sensitivity import exceedance_probability as exceedance_probability
 from ._sensitivity import sensitivity_problem as sensitivity_problem
 from ._sensitivity import sensitivity_study as sensitivity_study
 from ._sensitivity_outputs import SENSITIVITY_COLUMNS as SENSITIVITY_COLUMNS

@@ -54,6 +54,7 @@ __all__ = [
     "WIND_MODELS",
     "METHODS",
     "CSV_COLUMNS",
+    "DETAIL_COLUMNS",
     "kaimal_turbulence_intensity",
     "cwc_layout",
     "running_gear_unloading",
@@ -69,6 +70,9 @@ __all__ = [
 WIND_MODELS = ("chinese_hat", "turbulent")
 METHODS = ("dynamic", "quasi-static")
 CSV_COLUMNS = ("train_speed_kmh", "critical_wind_m_s", "wind_model", "method")
+#: Per-root solver details of `cwc_details.csv`, after `CSV_COLUMNS` and the seed.
+DETAIL_FIELDS = ("converged", "evaluations", "newton_steps", "bisection_steps", "peak", "wall_s")
+DETAIL_COLUMNS = (*CSV_COLUMNS, "seed", *DETAIL_FIELDS)
 #: Windward (right-hand, +y wind) wheels of running gear 1 (ws1, ws2) and 2 (ws3, ws4).
 WINDWARD_WHEELS = ((1, 3), (5, 7))
 
@@ -558,17 +562,7 @@ def characteristic_wind_curves(
                 rows.append(row)
                 details.append(
                     row
-                    | {
-                        k: out[k]
-                        for k in (
-                            "converged",
-                            "evaluations",
-                            "newton_steps",
-                            "bisection_steps",
-                            "peak",
-                            "wall_s",
-                        )
-                    }
+                    | {k: out[k] for k in DETAIL_FIELDS}
                     | {"seed": -1 if seed is None else seed}
                 )
         if "turbulent" in wind_models and len(seeds) > 1:

@@ -48,7 +48,6 @@ from ._risk_problem import (  # noqa: F401 (re-exported: the CLI and tests impor
     Peaks,
     RiskProblem,
     RiskSpec,
-    StaticTiming,
     batch_peaks,
     cached_problem,
     keys_for,
@@ -195,8 +194,8 @@ class RiskResult:
     winds finished so far); `stats` U → `risk_statistics`; `convergence` U →
     `convergence_table`; `failures` list of `{mean_wind, seed, distance_reached, reason}`;
     `timings` dict [s]; `width` vmap width per device and `devices` (recorded: see the
-    module docstring); `confidence`; `timing` (`StaticTiming`); `engine` (`"jax"` or
-    `"dask"`).
+    module docstring); `confidence`; `timing` (the run's `RunSpec`: start, end, grids);
+    `engine` (`"jax"` or `"dask"`).
     """
 
     spec: RiskSpec

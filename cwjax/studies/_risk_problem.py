@@ -50,7 +50,6 @@ __all__ = [
     "risk_layout",
     "quick_risk_layout",
     "RiskSpec",
-    "StaticTiming",
     "RiskProblem",
     "risk_problem",
     "cached_problem",
@@ -149,37 +148,6 @@ class RiskSpec:
         return paper_scenarios(
             cases=(self.case,), winds=(mean_wind,), twists=(self.twist_ratio,), sudden_winds=()
         )[0]
-
-
-class StaticTiming:
-    """The `RunTiming` of a risk run as a hashable value (a static field of `RiskProblem`):
-    `start`, `end`, `car_length`, `leading_offset`, `nose_start`, `max_duration`,
-    `field_duration`, `min_speed` [m, s, m/s], `load_times` (n_t,) [s]."""
-
-    def __init__(self, timing):
-        self.start, self.end = float(timing.start), float(timing.end)
-        self.car_length = float(timing.car_length)
-        self.leading_offset = float(timing.leading_offset)
-        self.nose_start = float(timing.nose_start)
-        self.max_duration = float(timing.max_duration)
-        self.min_speed = float(timing.min_speed)
-        self.field_duration = float(timing.field_duration)
-        self.load_times = np.asarray(timing.load_times)
-        self._key = (
-            self.start,
-            self.end,
-            self.car_length,
-            self.leading_offset,
-            self.load_times.shape[0],
-            float(self.load_times[1]),
-            self.min_speed,
-        )
-
-    def __hash__(self):
-        return hash(self._key)
-
-    def __eq__(self, other):
-        return isinstance(other, StaticTiming) and self._key == other._key
 
 
 class RiskProblem(eqx.Module):
@@ -315,13 +283,12 @@ def realisation_loads(problem: RiskProblem, key):
 
 
 def _one(problem: RiskProblem, key) -> Peaks:
-    spec, p = problem.spec, realisation_params(problem, key)
-    loads = aero_loads(spec, p, wind_field(spec, p, factors=problem.factors))
+    spec = problem.spec
     m = solve_run(
-        p.vehicle,
+        problem.vehicle,
         problem.track,
-        loads,
-        p.speed,
+        realisation_loads(problem, key),
+        problem.speed,
         spec.config,
         spec.layout.window,
         spec.temperature,

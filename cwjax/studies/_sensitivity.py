@@ -29,10 +29,7 @@ implies), while the time structure of the realisation is frozen (the Kaimal redu
 frequency `n z/U` would also shift with `U`; that part is not in the derivative). So
 `∂/∂U` is the derivative *at a fixed normalised turbulence realisation*.
 
-**Monte Carlo exceedance.** `exceedance_probability` estimates `P(peak > c)` by
-`P̂_τ = (1/N) Σᵢ σ((p̃ᵢ − c)/τ)` over N realisations (`σ` the logistic sigmoid, `p̃ᵢ` the
-smooth peak of realisation i) and its gradient by the chain rule through the per-member
-autodiff gradients; see docs/sensitivity.md for the bias/variance trade-off of τ.
+**Monte Carlo exceedance** of the smooth peak and its gradient: `cwjax.studies._exceedance`.
 
 Operating point and parameters: `cwjax.studies._sensitivity_point`; ranking and CSV rows:
 `cwjax.studies._sensitivity_outputs`.
@@ -51,7 +48,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import metrics
-from .._checks import check_positive, check_range
+from .._checks import check_range
 from ..aero import class365_leading_car, unsteady_loads
 from ..solve import SimulationConfig, simulate
 from ..track import PAPER_CASES, balance_cant, curve, twist_faults, with_twist_faults
@@ -74,7 +71,6 @@ __all__ = [
     "SensitivityResult",
     "sensitivity_problem",
     "sensitivity_study",
-    "exceedance_probability",
     "relative_error",
 ]
 
@@ -572,67 +568,3 @@ def sensitivity_study(
         timings=timings,
         point=problem.point,
     )
-
-
-def check_exceedance_options(threshold, tau) -> None:
-    """`ValueError` unless τ > 0 and the threshold c is in [-10, 10] (ratios, [-])."""
-    check_positive("tau", tau, "-")
-    check_range("threshold", threshold, "-", low=-10.0, high=10.0)
-
-
-def _sigmoid_mean(peaks, threshold, tau):
-    return jnp.mean(jax.nn.sigmoid((peaks - threshold) / tau))
-
-
-def exceedance_probability(
-    problem: SensitivityProblem,
-    realisations,
-    threshold: float,
-    tau: float,
-    *,
-    x=None,
-    mode: str = "reverse",
-    which=None,
-) -> dict:
-    """Smoothed Monte Carlo exceedance probability of the ΔQ/Q peak and its gradient.
-
-    `P̂_τ(x) = (1/N) Σᵢ σ((p̃ᵢ(x) − c)/τ)`, p̃ᵢ the smooth ΔQ/Q peak of realisation i,
-    `σ` the logistic sigmoid; `∇P̂_τ = (1/N) Σᵢ σ′(zᵢ)/τ · ∇p̃ᵢ` (chain rule through the
-    per-member autodiff gradients; the sigmoid mean is differentiated by `jax.vjp`).
-
-    **Arguments**: `problem`; `realisations` list of (n_p, n_t) normalised winds (e.g.
-    `realisation(problem, seed)` per seed); `threshold` c [-]; `tau` τ > 0 [-]; `x`
-    parameter vector (default the point); `mode`, `which` as `Evaluator.gradients`.
-    **Returns** dict: `probability` P̂_τ, `gradient` (k,), `indicator_probability` (the
-    plain fraction of hard peaks above c), `smooth_peaks`, `peaks` (N,), `member_gradients`
-    (N, k).
-    """
-    check_exceedance_options(threshold, tau)
-    if len(realisations) < 1:
-        raise ValueError("realisations must hold at least one realisation")
-    ev = Evaluator(problem, mode)
-    x = problem.x0 if x is None else np.asarray(x, dtype=float)
-    smooth, hard, member = [], [], []
-    for r in realisations:
-        resp, g = ev.gradients(x, r, which)
-        smooth.append(resp[0])
-        hard.append(resp[2])
-        member.append(g[0])
-    smooth = jnp.asarray(smooth)
-    p, pull = jax.vjp(lambda s: _sigmoid_mean(s, threshold, tau), smooth)
-    weights = np.asarray(pull(jnp.ones(()))[0])
-    return {
-        "probability": float(p),
-        "gradient": weights @ np.asarray(member),
-        "indicator_probability": float(np.mean(np.asarray(hard) > threshold)),
-        "smooth_peaks": np.asarray(smooth),
-        "peaks": np.asarray(hard),
-        "member_gradients": np.asarray(member),
-    }
-
-
-def exceedance_probability_value(problem, realisations, threshold, tau, x, *, mode="reverse"):
-    """`P̂_τ(x)` alone (for finite differences of the same smoothed estimator)."""
-    ev = Evaluator(problem, mode)
-    peaks = jnp.asarray([ev.value(x, r)[0] for r in realisations])
-    return float(_sigmoid_mean(peaks, threshold, tau))

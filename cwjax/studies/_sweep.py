@@ -15,7 +15,7 @@ import equinox as eqx
 import jax
 
 from ..metrics import RunMetrics, run_metrics
-from ..pipeline import solve_run, step_budget
+from ..pipeline import RunSpec, solve_run
 from ..solve import SimulationConfig
 
 __all__ = [
@@ -39,15 +39,10 @@ class SweepSettings(eqx.Module):
 
 
 def settings_for(timing, layout, *, steps_per_second: float = 4000.0) -> SweepSettings:
-    """`SweepSettings` for a `RunTiming`: the step budget of `cwjax.pipeline.step_budget`
-    (the same as `RunSpec.from_timing` gives)."""
-    config = SimulationConfig(
-        start=timing.start,
-        end=timing.end,
-        output_spacing=layout.output_spacing,
-        max_steps=step_budget(timing.max_duration, steps_per_second),
-    )
-    return SweepSettings(config=config, window=layout.window)
+    """`SweepSettings` for a `RunTiming`: the solver config `RunSpec.from_timing` gives for
+    it (start, end, output spacing, step budget `cwjax.pipeline.step_budget`)."""
+    spec = RunSpec.from_timing(timing, layout, steps_per_second=steps_per_second)
+    return SweepSettings(config=spec.config, window=layout.window)
 
 
 def derailment_metrics(traj, window: float) -> RunMetrics:

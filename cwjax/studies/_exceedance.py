@@ -1,0 +1,86 @@
+"""Smoothed Monte Carlo exceedance probability of the ΔQ/Q peak and its gradient.
+
+`exceedance_probability` estimates `P(peak > c)` by `P̂_τ = (1/N) Σᵢ σ((p̃ᵢ − c)/τ)` over N
+realisations of a `SensitivityProblem` (`σ` the logistic sigmoid, `p̃ᵢ` the smooth peak of
+realisation i) and its gradient by the chain rule through the per-member autodiff
+gradients; see docs/sensitivity.md for the bias/variance trade-off of τ.
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .._checks import check_positive, check_range
+from ._sensitivity import Evaluator, SensitivityProblem
+
+__all__ = [
+    "check_exceedance_options",
+    "exceedance_probability",
+    "exceedance_probability_value",
+]
+
+
+def check_exceedance_options(threshold, tau) -> None:
+    """`ValueError` unless τ > 0 and the threshold c is in [-10, 10] (ratios, [-])."""
+    check_positive("tau", tau, "-")
+    check_range("threshold", threshold, "-", low=-10.0, high=10.0)
+
+
+def _sigmoid_mean(peaks, threshold, tau):
+    return jnp.mean(jax.nn.sigmoid((peaks - threshold) / tau))
+
+
+def exceedance_probability(
+    problem: SensitivityProblem,
+    realisations,
+    threshold: float,
+    tau: float,
+    *,
+    x=None,
+    mode: str = "reverse",
+    which=None,
+) -> dict:
+    """Smoothed Monte Carlo exceedance probability of the ΔQ/Q peak and its gradient.
+
+    `P̂_τ(x) = (1/N) Σᵢ σ((p̃ᵢ(x) − c)/τ)`, p̃ᵢ the smooth ΔQ/Q peak of realisation i,
+    `σ` the logistic sigmoid; `∇P̂_τ = (1/N) Σᵢ σ′(zᵢ)/τ · ∇p̃ᵢ` (chain rule through the
+    per-member autodiff gradients; the sigmoid mean is differentiated by `jax.vjp`).
+
+    **Arguments**: `problem`; `realisations` list of (n_p, n_t) normalised winds (e.g.
+    `realisation(problem, seed)` per seed); `threshold` c [-]; `tau` τ > 0 [-]; `x`
+    parameter vector (default the point); `mode`, `which` as `Evaluator.gradients`.
+    **Returns** dict: `probability` P̂_τ, `gradient` (k,), `indicator_probability` (the
+    plain fraction of hard peaks above c), `smooth_peaks`, `peaks` (N,), `member_gradients`
+    (N, k).
+    """
+    check_exceedance_options(threshold, tau)
+    if len(realisations) < 1:
+        raise ValueError("realisations must hold at least one realisation")
+    ev = Evaluator(problem, mode)
+    x = problem.x0 if x is None else np.asarray(x, dtype=float)
+    smooth, hard, member = [], [], []
+    for r in realisations:
+        resp, g = ev.gradients(x, r, which)
+        smooth.append(resp[0])
+        hard.append(resp[2])
+        member.append(g[0])
+    smooth = jnp.asarray(smooth)
+    p, pull = jax.vjp(lambda s: _sigmoid_mean(s, threshold, tau), smooth)
+    weights = np.asarray(pull(jnp.ones(()))[0])
+    return {
+        "probability": float(p),
+        "gradient": weights @ np.asarray(member),
+        "indicator_probability": float(np.mean(np.asarray(hard) > threshold)),
+        "smooth_peaks": np.asarray(smooth),
+        "peaks": np.asarray(hard),
+        "member_gradients": np.asarray(member),
+    }
+
+
+def exceedance_probability_value(problem, realisations, threshold, tau, x, *, mode="reverse"):
+    """`P̂_τ(x)` alone (for finite differences of the same smoothed estimator)."""
+    ev = Evaluator(problem, mode)
+    peaks = jnp.asarray([ev.value(x, r)[0] for r in realisations])
+    return float(_sigmoid_mean(peaks, threshold, tau))
