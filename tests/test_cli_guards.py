@@ -31,7 +31,7 @@ import cwjax.studies._monte_carlo
 import cwjax.studies._sensitivity
 import cwjax.track
 import cwjax.wind
-from cwjax.cli import COMMANDS, build_parser, main
+from cwjax.cli import COMMANDS, DECK_COMMANDS, build_parser, main
 
 PROFILES = os.path.join(os.path.dirname(cwjax.contact.__file__), "..", "data", "profiles")
 RAIL_FILE = os.path.join(PROFILES, "MBench_UIC60_v3.prr")
@@ -290,7 +290,7 @@ def test_bad_flag_shows_the_subcommands_usage(capsys):
     assert err.startswith("usage: cwjax track ") and "did you mean --twist-ratio?" in err
 
 
-@pytest.mark.parametrize("command", COMMANDS)
+@pytest.mark.parametrize("command", COMMANDS + DECK_COMMANDS)
 def test_every_option_shows_its_default(command):
     parser = build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))

@@ -16,7 +16,11 @@ import sys
 from .._version import __version__
 from ._common import HelpFormatter, is_deprecated
 
-# Subcommand modules, in the order `--help` lists them.
+#: The deck commands (`init` writes an input deck, `run` runs one; docs/decks.md), listed
+#: first by `--help`.
+DECK_COMMANDS: list[str] = ["init", "run"]
+
+#: The computing subcommands, each writing into `--out DIR`, in the order `--help` lists them.
 COMMANDS: list[str] = [
     "paper",
     "risk",
@@ -36,7 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"cwjax {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMANDS:
+    for name in DECK_COMMANDS + COMMANDS:
         importlib.import_module(f"cwjax.cli._{name}").register(sub)
     for p in sub.choices.values():
         p.formatter_class = HelpFormatter  # `(default: …)` in every subcommand's help
@@ -94,6 +98,10 @@ def main(argv: list[str] | None = None) -> int:
 
     name = f"cwjax {args.command}"
     try:
+        if getattr(args, "deck", None) is not None and args.command in COMMANDS:
+            from ._deck_options import apply_deck  # the deck's values as the defaults
+
+            args = apply_deck(parser, _subparser(parser, args.command), argv, args)
         enable_compile_cache()  # compile once, ever: $CWJAX_CACHE_DIR (off: CWJAX_CACHE_DIR=off)
         return int(args.func(args) or 0)
     except ValueError as err:  # bad input: a clear one-line message, no traceback

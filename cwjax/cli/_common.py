@@ -67,6 +67,18 @@ def add_out_argument(parser: argparse.ArgumentParser, command: str) -> None:
     )
 
 
+def add_deck_argument(parser: argparse.ArgumentParser, command: str) -> None:
+    """`--deck FILE`: a TOML deck of this command (`cwjax init <command>`) whose values are
+    the defaults; flags given on the command line win (docs/decks.md)."""
+    parser.add_argument(
+        "--deck",
+        default=None,
+        metavar="FILE",
+        help=f"TOML deck (cwjax init {command}): its values are the defaults, flags given "
+        "here win (default: none)",
+    )
+
+
 class _DeprecatedAlias(argparse.Action):
     """An old spelling of an option: a one-line note on stderr, then exactly what the
     current spelling does (the current option's own action is called)."""

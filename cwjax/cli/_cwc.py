@@ -11,6 +11,7 @@ from pathlib import Path
 from ._common import (
     HelpFormatter,
     OutputFolder,
+    add_deck_argument,
     add_deprecated_alias,
     add_list_argument,
     add_out_argument,
@@ -35,6 +36,7 @@ def register(subparsers) -> None:
         ),
     )
     add_out_argument(p, "cwc")
+    add_deck_argument(p, "cwc")
     add_list_argument(
         p,
         "--speeds-kmh",

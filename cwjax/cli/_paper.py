@@ -5,7 +5,13 @@ from __future__ import annotations
 import argparse
 import time
 
-from ._common import HelpFormatter, OutputFolder, add_deprecated_alias, add_out_argument
+from ._common import (
+    HelpFormatter,
+    OutputFolder,
+    add_deck_argument,
+    add_deprecated_alias,
+    add_out_argument,
+)
 from ._common import progress as _progress
 from ._workers import add_workers_argument, workers_from
 
@@ -25,6 +31,7 @@ def register(subparsers) -> None:
         ),
     )
     add_out_argument(p, "paper")
+    add_deck_argument(p, "paper")
     p.add_argument(
         "--quick",
         action="store_true",

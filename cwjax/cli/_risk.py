@@ -8,6 +8,7 @@ import time
 from ._common import (
     HelpFormatter,
     OutputFolder,
+    add_deck_argument,
     add_deprecated_alias,
     add_list_argument,
     add_out_argument,
@@ -34,6 +35,7 @@ def register(subparsers) -> None:
         formatter_class=HelpFormatter,
     )
     add_out_argument(p, "risk")
+    add_deck_argument(p, "risk")
     p.add_argument(
         "--case", choices=["A", "B", "C"], default="A", help="case of the paper's Table 1"
     )

@@ -9,6 +9,7 @@ import time
 from ._common import (
     HelpFormatter,
     OutputFolder,
+    add_deck_argument,
     add_deprecated_alias,
     add_out_argument,
     check_twist_ratio,
@@ -33,6 +34,7 @@ def register(subparsers) -> None:
         ),
     )
     add_out_argument(p, "sensitivity")
+    add_deck_argument(p, "sensitivity")
     p.add_argument("--case", choices=["A", "B", "C"], default="A", help="paper case")
     p.add_argument(
         "--speed-mph", type=float, default=None, help="train speed [mph] (default: the case's)"
