@@ -498,3 +498,24 @@ def test_nothing_below_the_deck_imports_it():
             if isinstance(node, ast.Import) and any("cwjax.deck" in a.name for a in node.names):
                 bad.append((".".join(rel), "cwjax.deck"))
     assert bad == []
+
+
+def test_a_study_run_from_a_deck_keeps_a_copy_of_it(tmp_path, monkeypatch, capsys):
+    """`cwjax run cwc.toml` writes the command's files and deck.toml, together (the curve
+    computation is replaced by one giving no rows: the files are the command's own)."""
+    seen = {}
+
+    def no_curves(vehicle, speeds, **kwargs):
+        seen.update(speeds=list(speeds), methods=kwargs["methods"])
+        return [], []
+
+    monkeypatch.setattr(cwjax.studies._cwc, "characteristic_wind_curves", no_curves)
+    deck = tmp_path / "cwc.toml"
+    text = 'kind = "cwc"\n[curves]\nspeeds_kmh = [150]\nmethods = ["quasi-static"]\n'
+    deck.write_text(text + "[outputs]\nno_figures = true\n[compute]\nworkers = 1\n")
+    assert main(["run", str(deck), "--out", str(tmp_path / "o")]) == 0
+    assert seen == {"speeds": [150.0], "methods": ["quasi-static"]}
+    assert (tmp_path / "o" / "deck.toml").read_text() == deck.read_text()
+    names = sorted(p.name for p in (tmp_path / "o").iterdir())
+    assert names == ["cwc.csv", "cwc_details.csv", "cwc_settings.json", "deck.toml"]
+    assert f"wrote {tmp_path / 'o' / 'deck.toml'}" in capsys.readouterr().out

@@ -79,6 +79,16 @@ def add_deck_argument(parser: argparse.ArgumentParser, command: str) -> None:
     )
 
 
+def deck_copy(args: argparse.Namespace, folder: Path) -> list[Path]:
+    """`[folder/deck.toml]`, a copy of the `--deck` file as given (the options in effect,
+    flags included, are in the command's own outputs), or `[]` when no deck was given."""
+    if getattr(args, "deck", None) is None:
+        return []
+    from ..io import write_text
+
+    return [write_text(folder / "deck.toml", Path(args.deck).read_text(encoding="utf-8"))]
+
+
 class _DeprecatedAlias(argparse.Action):
     """An old spelling of an option: a one-line note on stderr, then exactly what the
     current spelling does (the current option's own action is called)."""

@@ -16,6 +16,7 @@ from ._common import (
     add_list_argument,
     add_out_argument,
     add_seeds_argument,
+    deck_copy,
 )
 from ._workers import add_workers_argument, workers_from
 
@@ -216,7 +217,7 @@ def _run(args, settings, workers, stage) -> int:
         "windward wheels (smooth peak, temperature T)",
     }
     paths = write_outputs(stage.dir, rows, details, info, figure=not args.no_figures)
-    for p in stage.commit(paths):
+    for p in stage.commit(paths + deck_copy(args, stage.dir)):
         print(f"wrote {p}")
     print(f"cwc: {len(rows)} critical winds in {wall:.0f} s")
     return 0

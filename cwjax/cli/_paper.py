@@ -11,6 +11,7 @@ from ._common import (
     add_deck_argument,
     add_deprecated_alias,
     add_out_argument,
+    deck_copy,
 )
 from ._common import progress as _progress
 from ._workers import add_workers_argument, workers_from
@@ -121,6 +122,7 @@ def run(args: argparse.Namespace) -> int:
                 figures=not args.no_figures,
                 histories=args.csv_histories,
             )
+            + deck_copy(args, stage.dir)
         )
     wall = time.perf_counter() - t0
     ok = len(result.scenarios) - len(result.failures)

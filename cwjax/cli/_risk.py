@@ -13,6 +13,7 @@ from ._common import (
     add_list_argument,
     add_out_argument,
     check_twist_ratio,
+    deck_copy,
 )
 from ._common import progress as _progress
 from ._workers import add_workers_argument, workers_from
@@ -160,7 +161,8 @@ def run(args: argparse.Namespace) -> int:
     stage = OutputFolder(args.out, keep_partial=True)  # checked before anything compiles
     with stage:
         result = _run_study(args, spec, memory, workers, on_wind)
-        paths = stage.commit(write_risk(result, stage.dir, figures=not args.no_figures))
+        written = write_risk(result, stage.dir, figures=not args.no_figures)
+        paths = stage.commit(written + deck_copy(args, stage.dir))
     wall = time.perf_counter() - t0
     runs = len(spec.mean_winds) * spec.samples
     quick = " (QUICK layout)" if spec.quick else ""

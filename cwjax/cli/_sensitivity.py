@@ -13,6 +13,7 @@ from ._common import (
     add_deprecated_alias,
     add_out_argument,
     check_twist_ratio,
+    deck_copy,
 )
 from ._common import progress as _progress
 from ._workers import add_workers_argument, workers_from
@@ -262,7 +263,7 @@ def _run(args, point, names, ladder, workers, stage, t0) -> int:
         from ..plot._sensitivity import plot_tornado
 
         paths.append(save_figure(plot_tornado(result), out / "tornado.png"))
-    paths = stage.commit(paths)
+    paths = stage.commit(paths + deck_copy(args, out))
     wall = time.perf_counter() - t0
     resp = summary["response"]
     print(
