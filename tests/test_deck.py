@@ -263,9 +263,13 @@ BAD_VALUES = [
      "leave it out"),
     # checked when the run is built (still before any compile)
     ("vehicle", "car_cg_height", "9.0",
-     "[vehicle] car_cg_height = 9.0 m is outside the allowed range [0.3, 5] m"),
+     "vehicle.car_cg_height = 9.0 m is outside the allowed range [0.3, 5] m"),
     ("vehicle.wheel_rail", "friction", "0.0",
-     "[vehicle] wheel_rail.friction = 0.0 - is outside the allowed range (0, 1] -"),
+     "vehicle.wheel_rail.friction = 0.0 - is outside the allowed range (0, 1] -"),
+    ("vehicle.secondary.bump_stop", "height", "9.0",
+     "vehicle.secondary.bump_stop.height = 9.0 m is outside the allowed range [0, 5] m"),
+    ("vehicle", "gravity", "30.0",
+     "vehicle.gravity = 30.0 m/s^2 is outside the allowed range [0, 20] m/s^2"),
     ("run", "speed_m_s", "10.0",
      "[track] applied cant E = -134.7 mm at 10 m/s on R = 1000 m (deficiency 150.0 mm); "
      "allowed: E ≥ 0 mm — give the track's cant_mm, or a deficiency_mm for this speed"),

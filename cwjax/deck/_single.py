@@ -16,10 +16,11 @@ from pydantic import model_validator
 from .._units import MM
 from ..pipeline import RunParams, RunSpec
 from ..track import PAPER_CASES, balance_cant
+from ._errors import key_paths
 from ._keys import DeckTable, key
 from ._vehicle import VehicleTable, build_vehicle
 
-__all__ = ["WIND_MODELS", "SingleDeck", "single_run", "applied_cant"]
+__all__ = ["WIND_MODELS", "SingleDeck", "single_run", "applied_cant", "vehicle_message"]
 
 #: `[wind] model` → `(RunSpec.scenario, RunSpec.wind)`: a turbulent or steady wind faded
 #: in from the layout's onset, or the paper's sudden (turbulent) wind at a shelter exit.
@@ -134,6 +135,18 @@ def applied_cant(deck: SingleDeck) -> tuple[float, float, float, float]:
     return speed, radius, deficiency, balance - deficiency
 
 
+def vehicle_message(text: str) -> str:
+    """A vehicle check's message (`"car_cg_height = 9.0 m is outside …"`, `"bump_stop.
+    height …"`) with the parameter named by its deck key path (`vehicle.car_cg_height`,
+    `vehicle.secondary.bump_stop.height`)."""
+    name = text.split(" ", 1)[0]
+    if name.startswith("bump_stop."):
+        name, text = "secondary." + name, "secondary." + text
+    if name in key_paths(VehicleTable):
+        return f"vehicle.{text}"
+    return f"[vehicle] {text}"
+
+
 def single_run(deck: SingleDeck) -> tuple[RunSpec, RunParams]:
     """The `(RunSpec, RunParams)` of a single-run deck (concrete, checked; nothing
     compiled): `RunSpec.paper(case, quick=, scenario=, wind=, vehicle=)` and
@@ -145,7 +158,7 @@ def single_run(deck: SingleDeck) -> tuple[RunSpec, RunParams]:
     try:
         vehicle = build_vehicle(deck.vehicle)
     except ValueError as err:
-        raise ValueError(f"[vehicle] {err}") from None
+        raise ValueError(vehicle_message(str(err))) from None
     speed, radius, deficiency, cant = applied_cant(deck)
     where = f"at {speed:g} m/s on R = {radius:g} m"
     if not -0.3 <= deficiency <= 0.3:
