@@ -97,21 +97,56 @@ def test_one_record_is_ergodic():
     assert np.all(np.abs(ratio - 1.0) < 0.2), ratio
 
 
-@pytest.mark.parametrize("n_points", [6, 5])  # even and odd (row pairing)
+@pytest.mark.parametrize("n_points", [6, 5])  # even and odd
 def test_matches_numpy_direct_sum_with_exact_factors(n_points):
     pos = np.arange(n_points) * 20.0
     f = W.spectral_factors(pos, DT, U, n_fft=256, max_frequency=FMAX)
+    assert f.factors is None  # evenly spaced + Davenport: the explicit (KMS) factors
     key = jax.random.key(3)
     phases = np.asarray(W.random_phases(key, n_points, f.n_frequencies))
     u = np.asarray(W.synthesize(key, f, 300))
     ref = R.field_direct_np(pos, phases, float(f.frequency_step), np.arange(300) * DT, U)
     # grid interpolation of H above exact_below: < 0.5 % of sigma (measured 0.14 %)
     assert np.abs(u - ref).max() < 0.005 * ref.std()
-    # the same algorithm in NumPy agrees to round-off
-    grid = R.factor_grid_np(pos, np.arange(f.n_frequencies + 1) * float(f.frequency_step), U)
-    low = R.low_factors_np(pos, float(f.frequency_step), f.low_factors.shape[-1], U)
-    ref_fft = R.field_fft_np(grid, low, phases, float(f.frequency_step), 256, 300)
+    # the same sum in NumPy (Cholesky factors, square FFT loop) agrees to round-off; the
+    # explicit factors need no jitter, so neither does the reference (n > 0 only: the
+    # 0 Hz grid point is never used, the lowest bins are exact)
+    df = float(f.frequency_step)
+    grid = R.factor_grid_np(pos, np.arange(1, f.n_frequencies + 1) * df, U, jitter=0.0)
+    grid = np.concatenate([np.zeros((n_points, n_points, 1)), grid], axis=-1)
+    low = R.low_factors_np(pos, df, f.low_factors.shape[-1], U, jitter=0.0)
+    ref_fft = R.field_fft_np(grid, low, phases, df, 256, 300)
     np.testing.assert_allclose(u, ref_fft, atol=1e-11)
+
+
+def test_general_path_matches_numpy_fft():
+    # uneven points: Cholesky factors with the jitter, the pairwise FFT synthesis
+    pos = np.array([0.0, 20.0, 45.0, 60.0, 85.0])
+    f = W.spectral_factors(pos, DT, U, n_fft=256, max_frequency=FMAX)
+    assert f.factors is not None
+    key = jax.random.key(3)
+    phases = np.asarray(W.random_phases(key, 5, f.n_frequencies))
+    u = np.asarray(W.synthesize(key, f, 300))
+    df = float(f.frequency_step)
+    grid = R.factor_grid_np(pos, np.arange(f.n_frequencies + 1) * df, U)
+    low = R.low_factors_np(pos, df, f.low_factors.shape[-1], U)
+    np.testing.assert_allclose(u, R.field_fft_np(grid, low, phases, df, 256, 300), atol=1e-11)
+
+
+def test_explicit_factors_equal_cholesky_path():
+    # the same evenly spaced field through the general path (a coherence without a
+    # decay_rate forces the Cholesky factors): equal up to the jitter, which is linear
+    pos = np.arange(8) * 20.0
+    plain = W.CallableCoherence(lambda n, d, u: W.davenport_coherence(n, d, u))
+    kw = dict(max_frequency=FMAX, n_fft=1024)
+    a = W.simulate_field(jax.random.key(2), pos, 100.0, DT, U, **kw)
+    b = W.simulate_field(jax.random.key(2), pos, 100.0, DT, U, coherence=plain, jitter=1e-12, **kw)
+    assert np.abs(np.asarray(a.u - b.u)).max() < 1e-10
+    # longer than one FFT length (several twiddle blocks)
+    f = W.spectral_factors(pos, DT, U, n_fft=128, max_frequency=FMAX)
+    g = W.spectral_factors(pos, DT, U, n_fft=128, max_frequency=FMAX, coherence=plain, jitter=1e-12)
+    ua, ub = (np.asarray(W.synthesize(jax.random.key(4), x, 700)) for x in (f, g))
+    assert np.abs(ua - ub).max() < 1e-10
 
 
 def test_keys_identity_independence_and_vmap(factors, ensemble):
@@ -127,18 +162,29 @@ def test_keys_identity_independence_and_vmap(factors, ensemble):
     np.testing.assert_allclose(batched, np.stack(looped), rtol=0, atol=1e-12)
 
 
-def test_factors_reproduce_cross_spectrum_for_alternative_models():
-    # H Hᵀ = S(n) (Γ + εI)/(1 + ε) at every grid frequency, any spectrum and coherence
+@pytest.mark.parametrize("pos", [POS, np.array([0.0, 15.0, 40.0, 60.0, 70.0, 95.0])])
+def test_factors_reproduce_cross_spectrum_for_alternative_models(pos):
+    # H Hᵀ = S(n) Γ at every grid frequency, any spectrum and coherence: explicit factors
+    # (evenly spaced) are exact; the Cholesky path factorises (Γ + εI)/(1 + ε)
     spec, coh = W.VonKarman(length_scale=30.0), W.IECCoherence()
-    f = W.spectral_factors(POS, DT, U, n_fft=64, spectrum=spec, coherence=coh)
-    h = np.asarray(f.factors)
+    f = W.spectral_factors(pos, DT, U, n_fft=64, spectrum=spec, coherence=coh)
+    h = np.asarray(f.grid_factors())
     freq = np.arange(h.shape[-1]) * float(f.frequency_step)
     cross = np.einsum("jml,kml->ljk", h, h)
-    gamma = np.asarray(coh(freq[:, None, None], (POS[:, None] - POS[None, :])[None], U))
-    eps = 1e-9
-    target = np.asarray(spec(freq, U))[:, None, None] * (gamma + eps * np.eye(8)) / (1 + eps)
+    gamma = np.asarray(coh(freq[:, None, None], (pos[:, None] - pos[None, :])[None], U))
+    eps = 0.0 if f.factors is None else 1e-9
+    eye = np.eye(len(pos))
+    target = np.asarray(spec(freq, U))[:, None, None] * (gamma + eps * eye) / (1 + eps)
     np.testing.assert_allclose(cross, target, rtol=1e-10, atol=1e-14)
     assert np.allclose(np.triu(h[:, :, 5], 1), 0.0)
+    # the exact low bins: column m at its own frequency n_ml = (l + (m+1)/n_p) Δn
+    n_p, df = len(pos), float(f.frequency_step)
+    low = np.asarray(f.low_factors)
+    for m in (0, n_p - 1):
+        f_ml = (np.arange(low.shape[-1]) + (m + 1.0) / n_p) * df
+        g = np.asarray(coh(f_ml[:, None, None], (pos[:, None] - pos[None, :])[None], U))
+        s = np.asarray(spec(f_ml, U))[:, None, None] * (g + eps * eye) / (1 + eps)
+        np.testing.assert_allclose(low[:, m, :].T, np.linalg.cholesky(s)[:, :, m], atol=1e-12)
 
 
 def test_cholesky_guard():

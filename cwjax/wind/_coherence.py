@@ -51,7 +51,10 @@ class AbstractCoherence(eqx.Module):
     """Root-coherence `γ(n, Δ; U)` [-] between two points `Δ` [m] apart.
 
     Subclasses implement `__call__(frequency, separation, mean_speed)` (broadcasting,
-    pure JAX, `γ(n, 0) = 1`).
+    pure JAX, `γ(n, 0) = 1`). A coherence that is exponential in the separation,
+    `γ = exp(−κ(n, U) |Δ|)`, also returns `κ` [1/m] from `decay_rate`; on evenly spaced
+    points its matrix then has explicit Cholesky factors (`cwjax.wind._uniform`), which
+    `spectral_factors` uses.
     """
 
     @abc.abstractmethod
@@ -59,6 +62,10 @@ class AbstractCoherence(eqx.Module):
         self, frequency: ArrayLike, separation: ArrayLike, mean_speed: ArrayLike
     ) -> Float[Array, "..."]:
         raise NotImplementedError
+
+    def decay_rate(self, frequency: ArrayLike, mean_speed: ArrayLike) -> Float[Array, "..."] | None:
+        """`κ(n, U)` [1/m] ≥ 0 if `γ = exp(−κ |Δ|)` for every separation, else `None`."""
+        return None
 
 
 class Davenport(AbstractCoherence):
@@ -71,6 +78,10 @@ class Davenport(AbstractCoherence):
 
     def __call__(self, frequency, separation, mean_speed):
         return davenport_coherence(frequency, separation, mean_speed, self.decay)
+
+    def decay_rate(self, frequency, mean_speed):
+        """`κ = C n / U` [1/m]."""
+        return self.decay * jnp.asarray(frequency) / mean_speed
 
 
 class IECCoherence(AbstractCoherence):
@@ -85,6 +96,11 @@ class IECCoherence(AbstractCoherence):
 
     def __call__(self, frequency, separation, mean_speed):
         return iec_coherence(frequency, separation, mean_speed, self.decay, self.coherence_scale)
+
+    def decay_rate(self, frequency, mean_speed):
+        """`κ = a sqrt((n / U)² + (0.12 / L_c)²)` [1/m] (B.13 is linear in `|Δ|`)."""
+        n = jnp.asarray(frequency)
+        return self.decay * jnp.sqrt((n / mean_speed) ** 2 + (0.12 / self.coherence_scale) ** 2)
 
 
 class CallableCoherence(AbstractCoherence):

@@ -16,6 +16,12 @@ The simulated process is Gaussian only in the limit, stationary, ergodic over it
 `T0 = n_p M Δt` (the record repeats after `T0`; `simulate_field` refuses longer durations),
 and reproduces the target cross-spectrum in the ensemble for every `N`.
 
+**Evenly spaced points, exponential coherence** (Davenport, IEC; the paper's field): the
+coherence matrix is Kac–Murdock–Szegő, its Cholesky factors are explicit and the synthesis
+runs a recursion along the points with a separated twiddle (`cwjax.wind._uniform`): no
+Cholesky, factors of `O(N + n_p² K)` numbers, `2R` real FFTs per point (R = 18). The sum
+is the one below, to rounding. Any other case takes the general path:
+
 **Choice for `H(n_ml)`** (the design note in docs/wind.md): factorising at all `n_p N`
 double-indexed frequencies costs `n_p` times more Choleskys than the grid. Here `H` is
 factorised once on the `N + 1` grid frequencies and linearly interpolated to `n_ml` (a
@@ -49,6 +55,7 @@ from .._types import Array, Float, Key
 from ._base import AbstractWind
 from ._coherence import AbstractCoherence, Davenport
 from ._spectra import AbstractSpectrum, Kaimal
+from ._uniform import kms_columns, kms_factors, synthesize_uniform, uniform_spacing
 
 PAPER_POINTS = 100  # wind points along the track (docs/method.md §2)
 PAPER_SPACING = 20.0  # m between them
@@ -121,6 +128,10 @@ class WindField(AbstractWind):
         return out.reshape(shape)
 
 
+def _optional_array(x):
+    return None if x is None else jnp.asarray(x)
+
+
 class SpectralFactors(eqx.Module):
     """Seed-independent part of the spectral representation: Cholesky factors on a grid.
 
@@ -128,26 +139,43 @@ class SpectralFactors(eqx.Module):
     - `positions` (n_p,) [m]; `mean_speed` U [m/s]; `dt` Δt [s]; `frequency_step` Δn [Hz]
       (= 1 / (n_fft Δt)).
     - `factors` (n_p, n_p, N + 1) [m/s/sqrt(Hz)]: `H[j, m, l]` with `H Hᵀ = S(l Δn)`,
-      lower triangular in `(j, m)`.
+      lower triangular in `(j, m)` — or `None` where the factors are explicit (evenly
+      spaced points, exponential coherence: `sqrt_spectrum` and `decay_spacing` describe
+      them; `grid_factors()` gives the array in both cases).
     - `low_factors` (n_p, n_p, K) [m/s/sqrt(Hz)]: exact `H[j, m](n_ml)` for the lowest
       `K` bins `l < K` (see the module docstring).
     - `n_fft` M (static): FFT length; record period `T0 = n_p M Δt`.
+    - `sqrt_spectrum` (N + 1,) [m/s/sqrt(Hz)] `sqrt(S(l Δn))` and `decay_spacing` (N + 1,)
+      [-] `κ(l Δn) d` (`ρ = exp(−κ d)` between neighbours `d` apart): the explicit
+      factors `H_jm = sqrt(S) ρ^(j−m) (1 or sqrt(1 − ρ²))` (`cwjax.wind._uniform`);
+      `None` on the general path.
 
-    Memory: `8 n_p² (N + 1 + K)` bytes (100 points, N = 4096: 330 MB), shared by all seeds.
+    Memory, shared by all seeds: general path `8 n_p² (N + 1 + K)` bytes (100 points,
+    N = 4096: 330 MB); explicit factors `8 (2 (N + 1) + n_p² K)` bytes (8 MB).
     """
 
     positions: Float[Array, " n_p"] = eqx.field(converter=jnp.asarray)
-    factors: Float[Array, "n_p n_p n_f"] = eqx.field(converter=jnp.asarray)
+    factors: Float[Array, "n_p n_p n_f"] | None = eqx.field(converter=_optional_array)
     low_factors: Float[Array, "n_p n_p n_k"] = eqx.field(converter=jnp.asarray)
     mean_speed: Float[Array, ""] = eqx.field(converter=jnp.asarray)
     dt: Float[Array, ""] = eqx.field(converter=jnp.asarray)
     frequency_step: Float[Array, ""] = eqx.field(converter=jnp.asarray)
     n_fft: int = eqx.field(static=True)
+    sqrt_spectrum: Float[Array, " n_f"] | None = eqx.field(converter=_optional_array, default=None)
+    decay_spacing: Float[Array, " n_f"] | None = eqx.field(converter=_optional_array, default=None)
 
     @property
     def n_frequencies(self) -> int:
         """N, the number of frequency intervals (grid has N + 1 points incl. 0 Hz)."""
-        return self.factors.shape[-1] - 1
+        grid = self.sqrt_spectrum if self.factors is None else self.factors
+        return grid.shape[-1] - 1
+
+    def grid_factors(self) -> Float[Array, "n_p n_p n_f"]:
+        """`H[j, m, l]` (n_p, n_p, N + 1) [m/s/sqrt(Hz)] on the grid `l Δn`, either path."""
+        if self.factors is not None:
+            return self.factors
+        n_p = self.positions.shape[0]
+        return jnp.transpose(kms_factors(self.sqrt_spectrum, self.decay_spacing, n_p), (1, 2, 0))
 
     @property
     def max_frequency(self) -> float:
@@ -226,6 +254,21 @@ def _low_factors(positions, df, n_low, mean_speed, spectrum, coherence, reg, jit
     return jnp.concatenate(cols, axis=1), jnp.all(jnp.stack(oks))
 
 
+@eqx.filter_jit
+def _explicit_factors(positions, df, n_freq, n_low, mean_speed, spectrum, coherence):
+    """`sqrt(S)` and `κ d` on the grid, and the exact low-bin columns (KMS factors)."""
+    n_p = positions.shape[0]
+    spacing = (positions[-1] - positions[0]) / (n_p - 1)
+    frequency = jnp.arange(n_freq + 1, dtype=float) * df
+    sq = jnp.sqrt(spectrum(frequency, mean_speed))
+    kd = coherence.decay_rate(frequency, mean_speed) * spacing
+    f_ml = (jnp.arange(n_low, dtype=float)[None, :] + (jnp.arange(n_p)[:, None] + 1.0) / n_p) * df
+    low = kms_columns(
+        jnp.sqrt(spectrum(f_ml, mean_speed)), coherence.decay_rate(f_ml, mean_speed) * spacing, n_p
+    )
+    return sq, kd, low
+
+
 def spectral_factors(
     positions,
     dt: float,
@@ -256,6 +299,11 @@ def spectral_factors(
       the factors never contain NaN.
     - `exact_below` [Hz] ≥ 0: bins below it use exact factors at the double-indexed
       frequencies instead of grid interpolation (module docstring).
+
+    Evenly spaced concrete `positions` (to 1e-12 of their span) with a coherence that has a
+    `decay_rate` (Davenport, IEC) take the explicit KMS factors: no Cholesky and no
+    regularisation (`Γ` is positive definite at every double-indexed frequency, all > 0
+    Hz), so `regularization` and `jitter` do not apply there.
 
     **Returns** `SpectralFactors`.
     """
@@ -290,9 +338,15 @@ def spectral_factors(
         )
     check_nonnegative("exact_below", exact_below, "Hz")
     n_low = max(1, min(n_freq, int(math.ceil(float(exact_below) / df))))
+    spacing = uniform_spacing(positions)
     positions = jnp.asarray(positions, float)
     frequency = jnp.arange(n_freq + 1, dtype=float) * df
     mean_speed = jnp.asarray(mean_speed, float)
+    if spacing is not None and coherence.decay_rate(frequency, mean_speed) is not None:
+        sq, kd, low = _explicit_factors(
+            positions, df, n_freq, n_low, mean_speed, spectrum, coherence
+        )
+        return SpectralFactors(positions, None, low, mean_speed, dt, df, int(n_fft), sq, kd)
     args = (mean_speed, spectrum, coherence, regularization, jitter)
     h, ok = _grid_factors(positions, df, n_freq, *args)
     low, ok_low = _low_factors(positions, df, n_low, *args)
@@ -359,14 +413,29 @@ def _synthesize(factors: SpectralFactors, phases, n_times: int, row_chunk: int |
     return out.at[n_p - 1 - idx].set(u_jp).at[idx].set(u_i)
 
 
+@eqx.filter_jit
+def _synthesize_explicit(factors: SpectralFactors, phases, n_times: int):
+    return synthesize_uniform(
+        phases,
+        factors.sqrt_spectrum,
+        factors.decay_spacing,
+        factors.low_factors,
+        factors.frequency_step,
+        factors.n_fft,
+        n_times,
+    )
+
+
 def synthesize(
     key: Key, factors: SpectralFactors, n_times: int, *, row_chunk: int | None = None
 ) -> Float[Array, "n_p n_t"]:
     """Turbulence `u'` (n_p, n_times) [m/s] for one key from precomputed `factors`.
 
     `n_times` (static) must not exceed the record period `n_p · n_fft` samples.
-    `row_chunk` (static) sets how many pairs of points are synthesised at once (memory
-    `16 · row_chunk · (n_p + 1) · n_fft` bytes per seed; default: as many as fit in 64 MB).
+    `row_chunk` (static, general path only) sets how many pairs of points are synthesised
+    at once (memory `16 · row_chunk · (n_p + 1) · n_fft` bytes per seed; default: as many
+    as fit in 64 MB). Explicit factors (`factors.factors is None`) run the recursion of
+    `cwjax.wind._uniform` (memory `≈ 100 · R · N` bytes per seed, R = 18).
     Jit- and vmap-safe in `key`.
     """
     n_p = factors.positions.shape[0]
@@ -380,6 +449,8 @@ def synthesize(
         n_pairs = (n_p + 1) // 2
         row_chunk = max(1, min(n_pairs, (64 * 2**20) // (16 * (n_p + 1) * factors.n_fft)))
     phases = random_phases(key, n_p, factors.n_frequencies)
+    if factors.factors is None:
+        return _synthesize_explicit(factors, phases, int(n_times))
     return _synthesize(factors, phases, int(n_times), int(row_chunk))
 
 

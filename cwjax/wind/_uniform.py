@@ -1,0 +1,205 @@
+"""Explicit factors and fast synthesis for an exponential coherence on evenly spaced points.
+
+On points `x_j = x_0 + j d` a coherence of the form `γ(n, Δ) = exp(−κ(n) |Δ|)` (Davenport:
+`κ = Cz n / U`; IEC 61400-1 B.13: `κ = a sqrt((n/U)² + (0.12/L_c)²)`) gives the
+Kac–Murdock–Szegő matrix `Γ_jk = ρ^|j−k|`, `ρ = exp(−κ d)`, whose Cholesky factor is
+explicit (Kac, Murdock & Szegő 1953; it is the AR(1) recursion in space):
+
+    L_j0 = ρ^j,   L_jm = ρ^(j−m) sqrt(1 − ρ²)   (1 ≤ m ≤ j),
+
+so `H_jm(n) = sqrt(S(n)) L_jm(n)` costs nothing to factorise and nothing to store beyond
+`sqrt(S)` and `κ d` per frequency. Two consequences used by `synthesize_uniform`:
+
+1. **Recursion in j.** On the grid `n_l` the factor's dependence on the row is `ρ_l^(j−m)`
+   with `ρ_l` independent of `m`, so the sums over `m ≤ j` that the Deodatis synthesis
+   needs obey `P_j = ρ_l P_(j−1) + (new term of m = j)`: `O(n_p N)` per output instead of
+   `O(n_p² N)`.
+2. **Separated twiddle.** The double-indexed frequencies `n_ml = (l + α_m) Δn`,
+   `α_m = (m+1)/n_p`, enter the time series through `exp(2πi α_m q / M)`. With
+   `α = (1 + t)/2`, `q/M = (1 + s)/2` (t, s ∈ [−1, 1]) the Jacobi–Anger expansion
+
+       exp(2πi α q/M) = i e^(iπt/2) e^(iπs/2) Σ_r i^r ε_r J_r(πs/2) T_r(t)
+
+   (ε_0 = 1, ε_r = 2; Abramowitz & Stegun 9.1.44–45) is a sum of `R` products of a
+   function of `m` and a function of `q`; `R` is chosen so that the dropped terms are below
+   1e-17 (`|J_r(π/2)| ≤ (π/4)^r / r!`, R = 18). The sum over `m` is then taken before the
+   FFT: `2R` real FFTs of length `M` per point instead of one complex FFT per `(j, m)`.
+
+The low bins `l < K` use the exact factors at every `n_ml` (as the general path does);
+their columns depend on `m` through `ρ(n_ml)`, so they are contracted directly (`K n_p²`
+products). No regularisation is needed: `Γ` is positive definite for `κ > 0`, and the
+double-indexed frequencies are all above 0 Hz.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import scipy.special
+
+from .._math import safe_sqrt
+
+TWIDDLE_TAIL = 1e-17  # bound on the dropped Jacobi–Anger terms
+
+
+def uniform_spacing(positions) -> float | None:
+    """The spacing `d` [m] of concrete, evenly spaced `positions` (to 1e-12 of the span),
+    else `None` (fewer than two points, uneven, or traced)."""
+    try:
+        x = np.asarray(positions, dtype=float)
+    except Exception:  # a tracer: no concrete spacing
+        return None
+    if x.ndim != 1 or x.size < 2:
+        return None
+    d = np.diff(x)
+    span = float(x[-1] - x[0])
+    if span <= 0.0 or np.max(np.abs(d - span / (x.size - 1))) > 1e-12 * span:
+        return None
+    return span / (x.size - 1)
+
+
+def kms_column_scale(decay_times_spacing):
+    """`sqrt(1 − ρ²)` with `ρ = exp(−κ d)` [-], accurate for ρ → 1 and with a finite
+    gradient at κ = 0 (`cwjax._math.safe_sqrt`)."""
+    return safe_sqrt(-jnp.expm1(-2.0 * decay_times_spacing))
+
+
+def kms_factors(sqrt_spectrum, decay_times_spacing, n_points: int):
+    """Cholesky factors `H[f, j, m]` [m/s/sqrt(Hz)] of `S Γ` with `Γ_jk = ρ^|j−k|`.
+
+    **Arguments**: `sqrt_spectrum` (n_f,) `sqrt(S(n))` [m/s/sqrt(Hz)]; `decay_times_spacing`
+    (n_f,) `κ(n) d` [-] ≥ 0; `n_points` n_p (static).
+
+    **Returns** (n_f, n_p, n_p), lower triangular in `(j, m)` (module docstring).
+    """
+    kd = jnp.asarray(decay_times_spacing)
+    lag = jnp.arange(n_points)[:, None] - jnp.arange(n_points)[None, :]  # j − m
+    power = jnp.exp(-kd[:, None, None] * jnp.maximum(lag, 0)[None, :, :])
+    scale = jnp.where(jnp.arange(n_points) == 0, 1.0, kms_column_scale(kd)[:, None])
+    h = jnp.where(lag[None] >= 0, power * scale[:, None, :], 0.0)
+    return jnp.asarray(sqrt_spectrum)[:, None, None] * h
+
+
+def kms_columns(sqrt_spectrum, decay_times_spacing, n_points: int):
+    """Column `m` of the KMS factor, each at its own frequency: `H[j, m, l]` [m/s/sqrt(Hz)].
+
+    **Arguments**: `sqrt_spectrum`, `decay_times_spacing` (n_p, K) at the frequencies
+    `n_ml` of column `m` (as `kms_factors`); `n_points` n_p (static).
+
+    **Returns** (n_p, n_p, K), zero above the diagonal: the exact low-bin factors
+    `H_jm(n_ml)` of the Deodatis sum.
+    """
+    kd = jnp.asarray(decay_times_spacing)
+    lag = jnp.arange(n_points)[:, None] - jnp.arange(n_points)[None, :]  # j − m
+    power = jnp.exp(-kd[None, :, :] * jnp.maximum(lag, 0)[:, :, None])
+    scale = jnp.where((jnp.arange(n_points) == 0)[:, None], 1.0, kms_column_scale(kd))
+    h = jnp.where((lag >= 0)[:, :, None], power * scale[None], 0.0)
+    return jnp.asarray(sqrt_spectrum)[None] * h
+
+
+@functools.lru_cache(maxsize=16)
+def twiddle_basis(n_points: int, n_fft: int, n_times: int):
+    """Separated twiddle `exp(2πi α_m p / M) ≈ Σ_r C[b, m, r] V[r, q]`, `p = b M + q`.
+
+    **Returns** NumPy arrays `C` (n_blocks, n_points, R) complex and `V` (R, q_len) complex,
+    `q_len = min(n_fft, n_times)`, `n_blocks = ceil(n_times / n_fft)`; the error of the sum
+    is below `TWIDDLE_TAIL` (module docstring, Jacobi–Anger).
+    """
+    z = np.pi / 2.0
+    r = 1
+    log_term = 0.0  # log of the bound (π/4)^r / r! on |J_r(π/2)|
+    while True:
+        log_term = r * np.log(z / 2.0) - scipy.special.gammaln(r + 1.0)
+        if 2.0 * np.exp(log_term) / (1.0 - z / 2.0 / (r + 1.0)) < TWIDDLE_TAIL:
+            break
+        r += 1
+    n_terms = r
+    q_len = min(n_fft, n_times)
+    n_blocks = -(-n_times // n_fft)
+    alpha = (np.arange(n_points) + 1.0) / n_points
+    t = 2.0 * alpha - 1.0
+    s = 2.0 * np.arange(q_len) / n_fft - 1.0
+    order = np.arange(n_terms)
+    cheb = np.cos(order[None, :] * np.arccos(np.clip(t, -1.0, 1.0))[:, None])  # T_r(t)
+    eps = np.where(order == 0, 1.0, 2.0)
+    c = 1j * np.exp(0.5j * np.pi * t)[:, None] * cheb  # (n_p, R)
+    v = (1j**order * eps)[:, None] * scipy.special.jv(order[:, None], z * s[None, :])
+    v = v * np.exp(0.5j * np.pi * s)[None, :]
+    shift = np.exp(2j * np.pi * alpha[None, :] * np.arange(n_blocks)[:, None])  # (b, m)
+    return shift[:, :, None] * c[None], v
+
+
+def synthesize_uniform(
+    phases,
+    sqrt_spectrum,
+    decay_times_spacing,
+    low_factors,
+    frequency_step,
+    n_fft: int,
+    n_times: int,
+):
+    """Deodatis synthesis `u'` (n_p, n_times) [m/s] for KMS factors (module docstring).
+
+    **Arguments**
+    - `phases` (n_p, N) `Φ_ml` [rad]; `sqrt_spectrum`, `decay_times_spacing` (N + 1,) on the
+      grid `l Δn`; `low_factors` (n_p, n_p, K) exact `H_jm(n_ml)`, `l < K`, 1 ≤ K ≤ N.
+    - `frequency_step` Δn [Hz]; `n_fft` M and `n_times` (static), `n_times ≤ n_p M`.
+
+    Same sum as the general synthesis (`cwjax.wind.synthesize`): exact factors below `K`,
+    factors linearly interpolated between grid points above.
+    """
+    n_p, n_freq = phases.shape
+    n_low = low_factors.shape[-1]
+    c_np, v_np = twiddle_basis(n_p, n_fft, n_times)
+    n_blocks, _, n_terms = c_np.shape
+    q_len = v_np.shape[1]
+    # rows m of the twiddle factor, all time blocks side by side: (m, b·R)
+    c_all = np.transpose(c_np, (1, 0, 2)).reshape(n_p, n_blocks * n_terms)
+    c_re, c_im = jnp.asarray(c_all.real), jnp.asarray(c_all.imag)
+    v_re, v_im = jnp.asarray(0.5 * n_fft * v_np.real), jnp.asarray(0.5 * n_fft * v_np.imag)
+    amp = jnp.sqrt(2.0 * frequency_step)
+    cos_phi, sin_phi = amp * jnp.cos(phases), amp * jnp.sin(phases)  # (m, l)
+
+    # low bins: G[j, r, l] = Σ_m H_jm(n_ml) w_ml C_mr, w = sqrt(2Δn) e^(iΦ)
+    def low_part(c_part, trig):
+        return jnp.einsum("jml,ml,mr->jrl", low_factors, trig[:, :n_low], c_part)
+
+    g_low_re = low_part(c_re, cos_phi) - low_part(c_im, sin_phi)
+    g_low_im = low_part(c_im, cos_phi) + low_part(c_re, sin_phi)
+
+    # grid bins by the recursion in j (interpolation weights (1 − f_m), f_m to n_l, n_(l+1))
+    kd = jnp.asarray(decay_times_spacing)
+    rho = jnp.exp(-kd)
+    scale = kms_column_scale(kd)  # sqrt(1 − ρ²) on the grid
+    frac = (jnp.arange(n_p, dtype=float) + 1.0) / n_p
+    sq = jnp.asarray(sqrt_spectrum)
+    dc = jnp.where(jnp.arange(n_freq) == 0, 2.0, 1.0)  # irfft halves the 0 Hz term
+    rho_a, rho_b = rho[None, :-1], rho[None, 1:]
+    s_a, s_b = (sq[:-1] * dc)[None, :], (sq[1:] * dc)[None, :]
+    dc = dc[None, :]
+
+    def row(carry, xs):
+        pr, pi, qr, qi = carry  # (r, l)
+        j, cos_j, sin_j, cr_j, ci_j, glr_j, gli_j = xs
+        wr = cr_j[:, None] * cos_j[None, :] - ci_j[:, None] * sin_j[None, :]
+        wi = ci_j[:, None] * cos_j[None, :] + cr_j[:, None] * sin_j[None, :]
+        wa = (1.0 - frac[j]) * jnp.where(j == 0, 1.0, scale[None, :-1])
+        wb = frac[j] * jnp.where(j == 0, 1.0, scale[None, 1:])
+        pr, pi = rho_a * pr + wa * wr, rho_a * pi + wa * wi
+        qr, qi = rho_b * qr + wb * wr, rho_b * qi + wb * wi
+        gr = (s_a * pr + s_b * qr).at[:, :n_low].set(glr_j * dc[:, :n_low])
+        gi = (s_a * pi + s_b * qi).at[:, :n_low].set(gli_j * dc[:, :n_low])
+        # Re Y = (M/2) irfft(G), Im Y = (M/2) irfft(−iG)
+        z = jax.lax.complex(jnp.concatenate([gr, gi]), jnp.concatenate([gi, -gr]))
+        y = jnp.fft.irfft(z, n=n_fft, axis=-1)[:, :q_len]
+        y = y.reshape(2, n_blocks, n_terms, q_len)
+        u = jnp.sum(y[0] * v_re[None] - y[1] * v_im[None], axis=1)  # (b, q)
+        return (pr, pi, qr, qi), u.reshape(-1)[:n_times]
+
+    zeros = jnp.zeros((n_blocks * n_terms, n_freq))
+    xs = (jnp.arange(n_p), cos_phi, sin_phi, c_re, c_im, g_low_re, g_low_im)
+    _, u = jax.lax.scan(row, (zeros,) * 4, xs)
+    return u
