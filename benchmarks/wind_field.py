@@ -1,12 +1,22 @@
 """Benchmark: the default turbulent wind field (100 points, 2^13 samples), JAX vs NumPy.
 
-Run: `.venv/bin/python benchmarks/wind_field.py [--seeds 64] [--numpy-seeds 4]`.
+Run: `.venv/bin/python benchmarks/wind_field.py [--seeds 64] [--repeats 5] [--no-general]`.
 
-Reports, separately, compile time (first call minus a steady call) and steady-state time
-(later calls) for (a) the seed-independent Cholesky factors and (b) the synthesis of 1 and
-of `--seeds` seeds (vmap over chunks of `--chunk` keys), per-seed throughput, peak resident
-memory (`ru_maxrss`), and the same computation in plain NumPy (`cwjax.wind._reference`,
-same algorithm, same phases) measured in the same run, with the ratio.
+Reports compile time (first call minus the fastest later call) and steady-state time (the
+minimum of `--repeats` later calls: the machine is a shared VM, minima are the stable
+figure) for
+- one whole field, `simulate_field` (factors included) — the headline `field_s`;
+- the seed-independent factors alone and the synthesis of one seed;
+- `--seeds` seeds through the vmapped synthesis (chunks of `--chunk` keys) with one
+  factorisation — `seeds64_s` (factors included);
+- the same field through the general Cholesky path (a coherence without `decay_rate`
+  forces it; the code before issue 16 took this path for every field), `general_field_s`;
+- the project's NumPy implementation (`cwjax.wind._reference`: Cholesky factors on the
+  grid and in the exact low bins, FFT synthesis, same phases), measured in the same run,
+  `numpy_field_s`; and PyConTurb (one component, same points and samples) only if it is
+  installed (not a dependency).
+
+The last line is machine-readable: `field_s=… speedup_vs_numpy=… seeds64_s=…`.
 """
 
 from __future__ import annotations
@@ -31,103 +41,156 @@ def peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def timed(fn, *a):
+def timed(fn, *a, repeats: int = 1):
+    """`(out, first_s, best_s)`: the first call, then the fastest of `repeats` more."""
     t0 = time.perf_counter()
     out = jax.block_until_ready(fn(*a))
-    return out, time.perf_counter() - t0
+    first = time.perf_counter() - t0
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = jax.block_until_ready(fn(*a))
+        best = min(best, time.perf_counter() - t0)
+    return out, first, best
+
+
+def pyconturb_seconds(n_points: int, spacing: float, n_samples: int, dt: float, u: float):
+    """Wall time of one PyConTurb field (u only), or a reason string when not available."""
+    try:
+        from pyconturb import gen_spat_grid, gen_turb
+    except ImportError:
+        return "not installed"
+    try:
+        spat = gen_spat_grid(np.arange(n_points) * spacing, np.array([3.0]), comps=[0])
+        t0 = time.perf_counter()
+        gen_turb(spat, T=n_samples * dt, dt=dt, u_ref=u, z_ref=3.0, seed=0)
+        return time.perf_counter() - t0
+    except Exception as e:  # an API change should not break the JAX benchmark
+        return f"failed ({type(e).__name__}: {e})"
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--points", type=int, default=100)
+    ap.add_argument("--spacing", type=float, default=20.0)
     ap.add_argument("--samples", type=int, default=2**13)
     ap.add_argument("--dt", type=float, default=0.05)
     ap.add_argument("--mean-speed", type=float, default=22.0)
     ap.add_argument("--seeds", type=int, default=64)
-    ap.add_argument("--chunk", type=int, default=8, help="keys per vmap call")
-    ap.add_argument("--numpy-seeds", type=int, default=2)
+    ap.add_argument("--chunk", type=int, default=16, help="keys per vmap call")
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--numpy-seeds", type=int, default=1)
+    ap.add_argument("--no-general", action="store_true", help="skip the Cholesky path")
     a = ap.parse_args()
-    pos = np.arange(a.points) * 20.0
-    n_fft = a.samples
+    pos = np.arange(a.points) * a.spacing
+    duration = (a.samples - 1) * a.dt
+    fmax = 1 / (2 * a.dt)
     print(
         f"machine: {platform.processor() or platform.machine()}, "
         f"{jax.device_count()} x {jax.devices()[0].device_kind}, jax {jax.__version__}"
     )
+
+    def field(key, coherence=None):
+        return W.simulate_field(
+            key, pos, duration, a.dt, a.mean_speed, max_frequency=fmax, coherence=coherence
+        ).u
+
+    key = jax.random.key(0)
+    u_field, first, t_field = timed(field, key, repeats=a.repeats)
+    n_t = u_field.shape[1]
     print(
-        f"field: {a.points} points x {a.samples} samples, dt = {a.dt} s, n_fft = {n_fft}, "
-        f"U = {a.mean_speed} m/s, band 0..{1 / (2 * a.dt):g} Hz"
+        f"field: {a.points} points x {n_t} samples, dt = {a.dt} s, band 0..{fmax:g} Hz, "
+        f"U = {a.mean_speed} m/s"
+    )
+    print(
+        f"[jax] simulate_field (factors included): first {first:.2f} s, steady "
+        f"{t_field:.3f} s (min of {a.repeats}; compile ~{first - t_field:.2f} s)"
     )
 
     def factors():
-        return W.spectral_factors(
-            pos, a.dt, a.mean_speed, n_fft=n_fft, max_frequency=1 / (2 * a.dt)
-        )
+        return W.spectral_factors(pos, a.dt, a.mean_speed, n_fft=n_t, max_frequency=fmax)
 
-    f, t_first = timed(factors)
-    f, t_steady = timed(factors)
+    f, first, t_fac = timed(factors, repeats=a.repeats)
     n_freq, n_low = f.n_frequencies, f.low_factors.shape[-1]
+    explicit = f.factors is None
     print(
-        f"[jax] factors: N = {n_freq}, exact low bins K = {n_low}, period T0 = "
-        f"{f.period:g} s; first {t_first:.2f} s, steady {t_steady:.2f} s "
-        f"(compile ~{t_first - t_steady:.2f} s); peak RSS {peak_mb():.0f} MB"
+        f"[jax] factors ({'explicit KMS' if explicit else 'Cholesky'}): N = {n_freq}, "
+        f"exact low bins K = {n_low}, T0 = {f.period:g} s; first {first:.2f} s, "
+        f"steady {t_fac:.4f} s"
     )
-    t_fac = t_steady
+    one = jax.jit(lambda k, f: W.synthesize(k, f, n_t))
+    _, first, t_one = timed(one, key, f, repeats=a.repeats)
+    print(f"[jax] synthesis, 1 seed: first {first:.2f} s, steady {t_one:.3f} s")
 
-    one = jax.jit(lambda k, f: W.synthesize(k, f, a.samples))
-    key = jax.random.key(0)
-    u1, t_first = timed(one, key, f)
-    _, t_steady = timed(one, jax.random.key(1), f)
-    print(
-        f"[jax] 1 seed: first {t_first:.2f} s, steady {t_steady:.3f} s "
-        f"(compile ~{t_first - t_steady:.2f} s); peak RSS {peak_mb():.0f} MB"
-    )
-
-    batch = jax.jit(jax.vmap(lambda k, f: W.synthesize(k, f, a.samples), in_axes=(0, None)))
+    batch = jax.jit(jax.vmap(lambda k, f: W.synthesize(k, f, n_t), in_axes=(0, None)))
     keys = jax.random.split(jax.random.key(42), a.seeds)
     chunks = [keys[i : i + a.chunk] for i in range(0, a.seeds, a.chunk)]
-    _, t_first = timed(batch, chunks[0], f)
-    t0 = time.perf_counter()
-    for c in chunks:
-        jax.block_until_ready(batch(c, f))
-    t_run = time.perf_counter() - t0
+    _, first, _ = timed(batch, chunks[0], f)
+    t_run = float("inf")
+    for _ in range(2):
+        t0 = time.perf_counter()
+        for c in chunks:
+            jax.block_until_ready(batch(c, f))
+        t_run = min(t_run, time.perf_counter() - t0)
+    t_seeds = t_fac + t_run
     print(
-        f"[jax] {a.seeds} seeds (vmap chunks of {a.chunk}): first chunk {t_first:.2f} s, "
-        f"steady {t_run:.2f} s = {t_run / a.seeds:.3f} s/seed "
-        f"({a.seeds / t_run:.2f} seeds/s); peak RSS {peak_mb():.0f} MB"
+        f"[jax] {a.seeds} seeds, one factorisation, vmap chunks of {a.chunk}: first chunk "
+        f"{first:.2f} s; steady {t_run:.2f} s = {t_run / a.seeds:.3f} s/seed; with the "
+        f"factors {t_seeds:.2f} s; peak RSS {peak_mb():.0f} MB"
     )
-    jax_per_seed = t_run / a.seeds
 
-    # NumPy baseline: same algorithm, same phases
+    t_general = float("nan")
+    if not a.no_general:
+        plain = W.CallableCoherence(lambda n, d, u: W.davenport_coherence(n, d, u))
+        u_gen, first, t_general = timed(field, key, plain, repeats=1)
+        print(
+            f"[jax] general path (Cholesky factors, pairwise FFTs): first {first:.2f} s, "
+            f"steady {t_general:.2f} s; max |explicit - general| = "
+            f"{float(jnp.max(jnp.abs(u_field - u_gen))):.1e} m/s (the general path's "
+            "jitter 1e-9)"
+        )
+
+    # NumPy baseline: same algorithm as the general path, same phases
+    df = float(f.frequency_step)
     t0 = time.perf_counter()
-    grid = R.factor_grid_np(pos, np.arange(n_freq + 1) * float(f.frequency_step), a.mean_speed)
-    low = R.low_factors_np(pos, float(f.frequency_step), n_low, a.mean_speed)
+    grid = R.factor_grid_np(pos, np.arange(n_freq + 1) * df, a.mean_speed)
+    low = R.low_factors_np(pos, df, n_low, a.mean_speed)
     t_np_factors = time.perf_counter() - t0
-    all_phases = [
-        np.asarray(W.random_phases(jax.random.key(s), a.points, n_freq))
-        for s in range(a.numpy_seeds)
-    ]
-    t0 = time.perf_counter()
-    for phases in all_phases:
-        un = R.field_fft_np(grid, low, phases, float(f.frequency_step), n_fft, a.samples)
-    t_np = (time.perf_counter() - t0) / a.numpy_seeds
-    err = float(
-        jnp.max(jnp.abs(W.synthesize(jax.random.key(a.numpy_seeds - 1), f, a.samples) - un))
-    )
+    t_np = float("inf")
+    for s in range(a.numpy_seeds):
+        phases = np.asarray(W.random_phases(jax.random.key(s), a.points, n_freq))
+        t0 = time.perf_counter()
+        un = R.field_fft_np(grid, low, phases, df, n_t, n_t)
+        t_np = min(t_np, time.perf_counter() - t0)
+    err = float(jnp.max(jnp.abs(one(jax.random.key(a.numpy_seeds - 1), f) - un)))
+    t_np_field = t_np_factors + t_np
     print(
-        f"[numpy] factors {t_np_factors:.2f} s; synthesis {t_np:.3f} s/seed "
-        f"(mean of {a.numpy_seeds}); max |jax - numpy| = {err:.2e} m/s; "
-        f"peak RSS {peak_mb():.0f} MB"
+        f"[numpy] factors {t_np_factors:.2f} s; synthesis {t_np:.2f} s/seed; field "
+        f"{t_np_field:.2f} s; max |jax - numpy| = {err:.1e} m/s; peak RSS {peak_mb():.0f} MB"
     )
+    pct = pyconturb_seconds(a.points, a.spacing, n_t, a.dt, a.mean_speed)
+    if isinstance(pct, float):
+        print(f"[pyconturb] one field {pct:.2f} s; ratio pyconturb/jax {pct / t_field:.1f}x")
+    else:
+        print(f"[pyconturb] {pct}")
+
+    speedup = t_np_field / t_field
     print(
-        f"ratio numpy/jax (steady): factors {t_np_factors / t_fac:.2f}x, "
-        f"synthesis per seed {t_np / jax_per_seed:.2f}x; "
-        f"{a.seeds} seeds incl. factors: numpy {t_np_factors + a.seeds * t_np:.1f} s vs "
-        f"jax {t_fac + t_run:.1f} s"
+        f"ratio numpy/jax (same run): field {speedup:.1f}x, factors "
+        f"{t_np_factors / t_fac:.0f}x, synthesis per seed {t_np / (t_run / a.seeds):.1f}x; "
+        f"{a.seeds} seeds incl. factors: numpy {t_np_factors + a.seeds * t_np:.0f} s "
+        f"(extrapolated) vs jax {t_seeds:.1f} s"
     )
-    sigma = float(jnp.std(u1))
+    sigma = float(jnp.std(u_field))
     print(
-        f"check: sigma_u of seed 0 = {sigma:.3f} m/s (target 6 u*^2 -> "
+        f"check: sigma_u of seed 0 = {sigma:.3f} m/s (target sqrt(6) u* = "
         f"{np.sqrt(6) * 0.4 * a.mean_speed / np.log(3000):.3f} m/s)"
+    )
+    extra = f" pyconturb_s={pct:.3f}" if isinstance(pct, float) else ""
+    print(
+        f"field_s={t_field:.4f} speedup_vs_numpy={speedup:.1f} seeds{a.seeds}_s={t_seeds:.3f} "
+        f"factors_s={t_fac:.4f} synth_s={t_one:.4f} numpy_field_s={t_np_field:.2f} "
+        f"general_field_s={t_general:.3f} speedup_vs_general={t_general / t_field:.1f}{extra}"
     )
 
 

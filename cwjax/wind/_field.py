@@ -19,7 +19,7 @@ and reproduces the target cross-spectrum in the ensemble for every `N`.
 **Evenly spaced points, exponential coherence** (Davenport, IEC; the paper's field): the
 coherence matrix is Kac–Murdock–Szegő, its Cholesky factors are explicit and the synthesis
 runs a recursion along the points with a separated twiddle (`cwjax.wind._uniform`): no
-Cholesky, factors of `O(N + n_p² K)` numbers, `2R` real FFTs per point (R = 18). The sum
+Cholesky, factors of `O(N + n_p² K)` numbers, R = 18 complex FFTs per point. The sum
 is the one below, to rounding. Any other case takes the general path:
 
 **Choice for `H(n_ml)`** (the design note in docs/wind.md): factorising at all `n_p N`

@@ -23,7 +23,7 @@ so `H_jm(n) = sqrt(S(n)) L_jm(n)` costs nothing to factorise and nothing to stor
    (ε_0 = 1, ε_r = 2; Abramowitz & Stegun 9.1.44–45) is a sum of `R` products of a
    function of `m` and a function of `q`; `R` is chosen so that the dropped terms are below
    1e-17 (`|J_r(π/2)| ≤ (π/4)^r / r!`, R = 18). The sum over `m` is then taken before the
-   FFT: `2R` real FFTs of length `M` per point instead of one complex FFT per `(j, m)`.
+   FFT: `R` complex FFTs of length `M` per point instead of one per `(j, m)`.
 
 The low bins `l < K` use the exact factors at every `n_ml` (as the general path does);
 their columns depend on `m` through `ρ(n_ml)`, so they are contracted directly (`K n_p²`
@@ -159,7 +159,7 @@ def synthesize_uniform(
     # rows m of the twiddle factor, all time blocks side by side: (m, b·R)
     c_all = np.transpose(c_np, (1, 0, 2)).reshape(n_p, n_blocks * n_terms)
     c_re, c_im = jnp.asarray(c_all.real), jnp.asarray(c_all.imag)
-    v_re, v_im = jnp.asarray(0.5 * n_fft * v_np.real), jnp.asarray(0.5 * n_fft * v_np.imag)
+    v_re, v_im = jnp.asarray(n_fft * v_np.real), jnp.asarray(n_fft * v_np.imag)
     amp = jnp.sqrt(2.0 * frequency_step)
     cos_phi, sin_phi = amp * jnp.cos(phases), amp * jnp.sin(phases)  # (m, l)
 
@@ -176,10 +176,8 @@ def synthesize_uniform(
     scale = kms_column_scale(kd)  # sqrt(1 − ρ²) on the grid
     frac = (jnp.arange(n_p, dtype=float) + 1.0) / n_p
     sq = jnp.asarray(sqrt_spectrum)
-    dc = jnp.where(jnp.arange(n_freq) == 0, 2.0, 1.0)  # irfft halves the 0 Hz term
     rho_a, rho_b = rho[None, :-1], rho[None, 1:]
-    s_a, s_b = (sq[:-1] * dc)[None, :], (sq[1:] * dc)[None, :]
-    dc = dc[None, :]
+    s_a, s_b = sq[None, :-1], sq[None, 1:]
 
     def row(carry, xs):
         pr, pi, qr, qi = carry  # (r, l)
@@ -190,13 +188,12 @@ def synthesize_uniform(
         wb = frac[j] * jnp.where(j == 0, 1.0, scale[None, 1:])
         pr, pi = rho_a * pr + wa * wr, rho_a * pi + wa * wi
         qr, qi = rho_b * qr + wb * wr, rho_b * qi + wb * wi
-        gr = (s_a * pr + s_b * qr).at[:, :n_low].set(glr_j * dc[:, :n_low])
-        gi = (s_a * pi + s_b * qi).at[:, :n_low].set(gli_j * dc[:, :n_low])
-        # Re Y = (M/2) irfft(G), Im Y = (M/2) irfft(−iG)
-        z = jax.lax.complex(jnp.concatenate([gr, gi]), jnp.concatenate([gi, -gr]))
-        y = jnp.fft.irfft(z, n=n_fft, axis=-1)[:, :q_len]
-        y = y.reshape(2, n_blocks, n_terms, q_len)
-        u = jnp.sum(y[0] * v_re[None] - y[1] * v_im[None], axis=1)  # (b, q)
+        gr = (s_a * pr + s_b * qr).at[:, :n_low].set(glr_j)
+        gi = (s_a * pi + s_b * qi).at[:, :n_low].set(gli_j)
+        # Y_r(q) = Σ_l G_rl e^(2πi l q / M) (the factor M is in v); u = Re Σ_r V_r Y_r
+        y = jnp.fft.ifft(jax.lax.complex(gr, gi), n=n_fft, axis=-1)[:, :q_len]
+        y = y.reshape(n_blocks, n_terms, q_len)
+        u = jnp.sum(y.real * v_re[None] - y.imag * v_im[None], axis=1)  # (b, q)
         return (pr, pi, qr, qi), u.reshape(-1)[:n_times]
 
     zeros = jnp.zeros((n_blocks * n_terms, n_freq))
