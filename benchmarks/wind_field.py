@@ -77,7 +77,7 @@ def main() -> None:
     ap.add_argument("--dt", type=float, default=0.05)
     ap.add_argument("--mean-speed", type=float, default=22.0)
     ap.add_argument("--seeds", type=int, default=64)
-    ap.add_argument("--chunk", type=int, default=16, help="keys per vmap call")
+    ap.add_argument("--chunk", type=int, default=8, help="keys per vmap call")
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--numpy-seeds", type=int, default=1)
     ap.add_argument("--no-general", action="store_true", help="skip the Cholesky path")
