@@ -214,6 +214,56 @@ def test_cholesky_guard():
     assert np.linalg.eigvalsh(cross / s3).min() > -1e-9
 
 
+def test_three_components_kaimal():
+    keys = jax.random.split(jax.random.key(8), 32)
+    field = jax.vmap(
+        lambda k: W.simulate_field(k, POS, 200.0, DT, U, max_frequency=FMAX, components="uvw")
+    )(keys)
+    # u is the field of components="u" (the default) for the same key, bit for bit
+    one = W.simulate_field(keys[3], POS, 200.0, DT, U, max_frequency=FMAX)
+    alone = W.simulate_field(keys[3], POS, 200.0, DT, U, max_frequency=FMAX, components="u")
+    np.testing.assert_array_equal(one.u, alone.u)
+    np.testing.assert_array_equal(np.asarray(field.u[3]), np.asarray(one.u))
+    assert one.v is None and one.w is None
+    u, v, w = np.asarray(field.u) - U, np.asarray(field.v), np.asarray(field.w)
+    # each component's ensemble variance (about its known mean 0) = its band integral
+    for x, psd in ((u, R.kaimal_np), (v, R.kaimal_v_np), (w, R.kaimal_w_np)):
+        band = si.quad(lambda n: float(psd(n, U)), 0.0, FMAX, limit=200)[0]  # noqa: B023
+        assert (x**2).mean() / band == pytest.approx(1.0, abs=0.05)
+    # independent components
+    for a, b in ((u, v), (u, w), (v, w)):
+        assert abs(np.corrcoef(a.ravel(), b.ravel())[0, 1]) < 0.03
+
+
+def test_three_components_iec_sigma_ratios():
+    # hub height 30 m, U = 10 m/s: L_u = 170 m, L_w = 13.9 m; the 10 Hz band holds 99 %
+    # of σ_u² and 95 % of σ_w², so the simulated σ ratios are the standard's within 5 %
+    spec = W.IECKaimal(height=30.0, turbulence_intensity=0.15)
+    pos, u_mean, dt = np.arange(8) * 40.0, 10.0, 0.05
+    keys = jax.random.split(jax.random.key(0), 32)
+    field = jax.vmap(
+        lambda k: W.simulate_field(
+            k, pos, 400.0, dt, u_mean, spectrum=spec, max_frequency=10.0, components="uvw"
+        )
+    )(keys)
+    u, v, w = np.asarray(field.u) - u_mean, np.asarray(field.v), np.asarray(field.w)
+    for x, c in ((u, "u"), (v, "v"), (w, "w")):
+        psd = lambda n: float(R.iec_kaimal_np(n, u_mean, 30.0, 0.15, c))  # noqa: B023, E731
+        assert (x**2).mean() / si.quad(psd, 0.0, 10.0, limit=400)[0] == pytest.approx(1.0, abs=0.05)
+    s_u, s_v, s_w = (np.sqrt((x**2).mean()) for x in (u, v, w))
+    assert s_v / s_u == pytest.approx(0.8, rel=0.05)
+    assert s_w / s_u == pytest.approx(0.5, rel=0.05)
+    # the IEC coherence of u between neighbours (40 m) in the ensemble, 0.03–0.3 Hz
+    kw = dict(fs=1 / dt, nperseg=1024, axis=-1)
+    freq, sxy = ss.csd(u[:, 0], u[:, 1], **kw)
+    _, sxx = ss.welch(u[:, 0], **kw)
+    _, syy = ss.welch(u[:, 1], **kw)
+    coh = sxy.real.mean(0) / np.sqrt(sxx.mean(0) * syy.mean(0))
+    target = np.asarray(spec.coherence()(freq, 40.0, u_mean))
+    sel = (freq >= 0.03) & (freq < 0.3)
+    assert abs(coh[sel].mean() - target[sel].mean()) < 0.05
+
+
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
@@ -225,6 +275,8 @@ def test_cholesky_guard():
         (dict(positions=np.array([0.0, np.nan])), "positions must be finite"),
         (dict(duration=-1.0), "duration = -1.0 s"),
         (dict(n_fft=64), r"duration = 20 s is outside the allowed range \(0, 19.2\) s"),
+        (dict(components="uv"), "components = 'uv'; allowed: 'u', 'uvw'"),
+        (dict(components="uvw", spectrum=W.VonKarman()), "describes u only"),
     ],
 )
 def test_bad_input_raises(kwargs, match):

@@ -72,3 +72,49 @@ def test_bad_parameters_raise():
         W.VonKarman(length_scale=0.0)
     with pytest.raises(ValueError, match="decay"):
         W.Davenport(decay=float("nan"))
+
+
+@pytest.mark.parametrize("mean_speed", [10.0, 22.0])
+def test_kaimal_v_and_w_spectra(mean_speed):
+    u2 = _u_star(mean_speed) ** 2
+    n = np.geomspace(1e-4, 50.0, 40)
+    v, w = W.Kaimal(component="v"), W.Kaimal(component="w")
+    np.testing.assert_allclose(v(n, mean_speed), R.kaimal_v_np(n, mean_speed), rtol=1e-12)
+    np.testing.assert_allclose(w(n, mean_speed), R.kaimal_w_np(n, mean_speed), rtol=1e-12)
+
+    def total(fn):
+        g = lambda s: float(fn(np.exp(s), mean_speed)) * np.exp(s)  # noqa: E731
+        return si.quad(g, np.log(1e-9), np.log(1e12), limit=400)[0]  # tails < 3e-8
+
+    # closed forms: 17·3/(2·9.5) u*² and 2·5.3^(−3/5)·(3π/5)/sin(3π/5) u*²
+    assert total(R.kaimal_v_np) == pytest.approx(17 * 3 / 19 * u2, rel=1e-5)
+    kw = 2 * 5.3 ** (-0.6) * (0.6 * np.pi) / np.sin(0.6 * np.pi)
+    assert total(R.kaimal_w_np) == pytest.approx(kw * u2, rel=1e-5)
+    assert float(v.variance(mean_speed)) == pytest.approx(17 * 3 / 19 * u2, rel=1e-12)
+    assert float(w.variance(mean_speed)) == pytest.approx(kw * u2, rel=1e-12)
+
+
+@pytest.mark.parametrize("height", [30.0, 90.0])  # Λ₁ = 0.7 z, and clamped at 60 m
+def test_iec_kaimal_components(height):
+    spec = W.IECKaimal(height=height, turbulence_intensity=0.16)
+    n = np.geomspace(1e-4, 50.0, 40)
+    for c, ratio in (("u", 1.0), ("v", 0.8), ("w", 0.5)):
+        sc = W.component_spectrum(spec, c)
+        np.testing.assert_allclose(sc(n, U), R.iec_kaimal_np(n, U, height, 0.16, c), rtol=1e-12)
+        g = lambda s: float(R.iec_kaimal_np(np.exp(s), U, height, 0.16, c)) * np.exp(s)  # noqa: B023, E731
+        full = si.quad(g, np.log(1e-9), np.log(1e7), limit=400)[0]
+        # ∫ 4σ²(L/U)/(1 + 6nL/U)^(5/3) dn = σ² exactly: σ_k = (1, 0.8, 0.5) I U
+        assert full == pytest.approx((ratio * 0.16 * U) ** 2, rel=1e-5)
+        assert float(sc.variance(U)) == pytest.approx((ratio * 0.16 * U) ** 2, rel=1e-12)
+    lam = 0.7 * min(height, 60.0)
+    assert float(W.component_spectrum(spec, "w").length_scale) == pytest.approx(0.66 * lam)
+    assert float(spec.coherence().coherence_scale) == pytest.approx(8.1 * lam)
+
+
+def test_component_spectrum_guards():
+    with pytest.raises(ValueError, match="describes u only"):
+        W.component_spectrum(W.VonKarman(), "v")
+    with pytest.raises(ValueError, match="component = 'x'"):
+        W.component_spectrum(W.Kaimal(), "x")
+    with pytest.raises(ValueError, match="turbulence_intensity"):
+        W.IECKaimal(height=10.0, turbulence_intensity=-0.1)

@@ -7,6 +7,8 @@ from ._coherence import Davenport as Davenport
 from ._coherence import IECCoherence as IECCoherence
 from ._coherence import davenport_coherence as davenport_coherence
 from ._coherence import iec_coherence as iec_coherence
+from ._components import IECKaimal as IECKaimal
+from ._components import component_spectrum as component_spectrum
 from ._field import SpectralFactors as SpectralFactors
 from ._field import WindField as WindField
 from ._field import paper_positions as paper_positions
@@ -28,4 +30,6 @@ from ._spectra import Kaimal as Kaimal
 from ._spectra import VonKarman as VonKarman
 from ._spectra import friction_velocity as friction_velocity
 from ._spectra import kaimal_psd as kaimal_psd
+from ._spectra import kaimal_v_psd as kaimal_v_psd
+from ._spectra import kaimal_w_psd as kaimal_w_psd
 from ._spectra import von_karman_psd as von_karman_psd

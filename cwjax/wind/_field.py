@@ -54,6 +54,7 @@ from .._checks import (
 from .._types import Array, Float, Key
 from ._base import AbstractWind
 from ._coherence import AbstractCoherence, Davenport
+from ._components import component_coherence, component_spectrum
 from ._spectra import AbstractSpectrum, Kaimal
 from ._uniform import kms_columns, kms_factors, synthesize_uniform, uniform_spacing
 
@@ -77,29 +78,41 @@ def paper_positions() -> Float[Array, " 100"]:
     return jnp.arange(PAPER_POINTS, dtype=float) * PAPER_SPACING
 
 
+def _optional_array(x):
+    return None if x is None else jnp.asarray(x)
+
+
 class WindField(AbstractWind):
     """A turbulent wind field on points along the track (mean + fluctuation).
 
     **Fields**
     - `positions` (n_p,) [m], strictly increasing track positions of the wind points.
     - `times` (n_t,) [s], uniform from 0.
-    - `u` (n_p, n_t) [m/s], wind normal to the track, `U + u'`.
+    - `u` (n_p, n_t) [m/s], wind along the mean wind (the paper: normal to the track),
+      `U + u'`.
     - `mean_speed` [m/s], the mean wind `U` (default: the mean of `u`).
+    - `v`, `w` (n_p, n_t) [m/s] or `None`: lateral (horizontal, across the mean wind) and
+      vertical (up) turbulence, zero mean (`simulate_field(..., components="uvw")`).
 
-    `velocity(x, t)` interpolates linearly in `x` between points (as the paper does) and
-    linearly in `t`; outside the covered range it holds the end values.
+    `velocity(x, t)` interpolates `u` linearly in `x` between points (as the paper does)
+    and linearly in `t`; outside the covered range it holds the end values. (`v` and `w`
+    do not enter the loads yet.)
     """
 
     positions: Float[Array, " n_p"] = eqx.field(converter=jnp.asarray)
     times: Float[Array, " n_t"] = eqx.field(converter=jnp.asarray)
     u: Float[Array, "n_p n_t"] = eqx.field(converter=jnp.asarray)
     mean_speed: Float[Array, ""] = eqx.field(converter=jnp.asarray)
+    v: Float[Array, "n_p n_t"] | None = eqx.field(converter=_optional_array)
+    w: Float[Array, "n_p n_t"] | None = eqx.field(converter=_optional_array)
 
-    def __init__(self, positions, times, u, mean_speed=None):
+    def __init__(self, positions, times, u, mean_speed=None, v=None, w=None):
         self.positions = positions
         self.times = times
         self.u = u
         self.mean_speed = jnp.mean(jnp.asarray(u)) if mean_speed is None else mean_speed
+        self.v = v
+        self.w = w
 
     @property
     def dt(self) -> Float[Array, ""]:
@@ -126,10 +139,6 @@ class WindField(AbstractWind):
         u10, u11 = self.u[i + 1, k], self.u[i + 1, k + 1]
         out = (1.0 - wx) * ((1.0 - wt) * u00 + wt * u01) + wx * ((1.0 - wt) * u10 + wt * u11)
         return out.reshape(shape)
-
-
-def _optional_array(x):
-    return None if x is None else jnp.asarray(x)
 
 
 class SpectralFactors(eqx.Module):
@@ -472,6 +481,7 @@ def simulate_field(
     jitter: float = 1e-9,
     exact_below: float = 0.25,
     row_chunk: int | None = None,
+    components: str = "u",
 ) -> WindField:
     """Simulate the turbulent cross wind `U + u'(x_j, t)` on points along the track.
 
@@ -488,11 +498,20 @@ def simulate_field(
       The record period is `T0 = n_p M Δt`; a `duration` beyond it raises `ValueError`.
     - `regularization`, `jitter`, `exact_below`: see `spectral_factors`; `row_chunk`: see
       `synthesize`.
+    - `components`: `"u"` (default) or `"uvw"`: also the lateral `v` and vertical `w`
+      turbulence, each with its own spectrum and coherence and independent of the others
+      (`cwjax.wind._components`: `Kaimal` → the Kaimal 1972 v, w forms at the same
+      z, z0 with Davenport(`decay`); `IECKaimal` → IEC 61400-1 σ and length scales with
+      the IEC coherence; a given `coherence` applies to all three). `u` is the same field
+      as with `"u"` for the same key (v, w use `fold_in(key, 1)`, `fold_in(key, 2)`).
 
-    **Returns** `WindField(positions, times, u, mean_speed)`, `u` (n_p, n_t) [m/s].
+    **Returns** `WindField(positions, times, u, mean_speed, v, w)`, `u` (n_p, n_t) [m/s];
+    `v`, `w` (n_p, n_t) [m/s] or `None`.
 
     Method: Deodatis (1996), see the module docstring.
     """
+    if components not in ("u", "uvw"):
+        raise ValueError(f"components = {components!r}; allowed: 'u', 'uvw'")
     check_positive("mean_speed", mean_speed, "m/s")
     check_positive("duration", duration, "s")
     check_positive("dt", dt, "s")
@@ -516,21 +535,28 @@ def simulate_field(
             )
     if spectrum is None:
         spectrum = Kaimal(height, roughness)
-    if coherence is None:
-        coherence = Davenport(decay)
-    factors = spectral_factors(
-        positions,
-        dt,
-        mean_speed,
-        n_fft=int(n_fft),
-        max_frequency=max_frequency,
-        spectrum=spectrum,
-        coherence=coherence,
-        regularization=regularization,
-        jitter=jitter,
-        exact_below=exact_below,
-    )
-    turb = synthesize(key, factors, n_times, row_chunk=row_chunk)
+    models = [(c, component_spectrum(spectrum, c)) for c in components]
+
+    def turbulence(c, spec):
+        factors = spectral_factors(
+            positions,
+            dt,
+            mean_speed,
+            n_fft=int(n_fft),
+            max_frequency=max_frequency,
+            spectrum=spec,
+            coherence=component_coherence(spec, decay) if coherence is None else coherence,
+            regularization=regularization,
+            jitter=jitter,
+            exact_below=exact_below,
+        )
+        k = key if c == "u" else jax.random.fold_in(key, "uvw".index(c))
+        return factors.positions, synthesize(k, factors, n_times, row_chunk=row_chunk)
+
+    turb = {c: turbulence(c, spec) for c, spec in models}
+    points, turb_u = turb["u"]
     times = jnp.arange(n_times, dtype=float) * dt
     mean = jnp.asarray(mean_speed, float)
-    return WindField(factors.positions, times, mean + turb, mean)
+    v = turb["v"][1] if "v" in turb else None
+    w = turb["w"][1] if "w" in turb else None
+    return WindField(points, times, mean + turb_u, mean, v, w)

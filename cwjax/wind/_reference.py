@@ -20,6 +20,29 @@ def kaimal_np(n, mean_speed, height=3.0, roughness=0.001):
     return np.where(n > 0, s, 200.0 * height / mean_speed * u_star**2)
 
 
+def kaimal_v_np(n, mean_speed, height=3.0, roughness=0.001):
+    """Kaimal lateral `S_v(n)` from `n S_v / u*² = 17 f / (1 + 9.5 f)^(5/3)` (NumPy)."""
+    u_star = 0.4 * mean_speed / np.log(height / roughness)
+    f = np.asarray(n, float) * height / mean_speed
+    return 17.0 * u_star**2 * (height / mean_speed) * (1.0 + 9.5 * f) ** (-5.0 / 3.0)
+
+
+def kaimal_w_np(n, mean_speed, height=3.0, roughness=0.001):
+    """Kaimal vertical `S_w(n)` from `n S_w / u*² = 2 f / (1 + 5.3 f^(5/3))` (NumPy)."""
+    u_star = 0.4 * mean_speed / np.log(height / roughness)
+    f = np.asarray(n, float) * height / mean_speed
+    return 2.0 * u_star**2 * (height / mean_speed) / (1.0 + 5.3 * f ** (5.0 / 3.0))
+
+
+def iec_kaimal_np(n, mean_speed, height, intensity, component):
+    """IEC 61400-1 ed. 3 Kaimal `S_k(n) = 4 σ_k² (L_k/U) / (1 + 6 n L_k/U)^(5/3)` (NumPy)."""
+    lam = 0.7 * min(height, 60.0)
+    sigma = {"u": 1.0, "v": 0.8, "w": 0.5}[component] * intensity * mean_speed
+    length = {"u": 8.1, "v": 2.7, "w": 0.66}[component] * lam
+    x = np.asarray(n, float) * length / mean_speed
+    return 4.0 * sigma**2 * (length / mean_speed) * (1.0 + 6.0 * x) ** (-5.0 / 3.0)
+
+
 def davenport_np(n, separation, mean_speed, decay=10.0):
     """Davenport `exp(-C n |Δ| / U)` (NumPy)."""
     return np.exp(-decay * np.asarray(n) * np.abs(separation) / mean_speed)

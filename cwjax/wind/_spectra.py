@@ -1,4 +1,9 @@
-"""Point spectra of the longitudinal turbulence u' (docs/method.md §2).
+"""Point spectra of the turbulence components u', v', w' (docs/method.md §2, docs/wind.md).
+
+Kaimal forms, `f = n z / U` (Kaimal, Wyngaard, Izumi & Coté 1972, Q. J. R. Meteorol.
+Soc. 98, 563–589, neutral surface layer; u in the paper's form):
+`n S_u/u*² = 200 f/(1 + 50 f)^(5/3)`, `n S_v/u*² = 17 f/(1 + 9.5 f)^(5/3)`,
+`n S_w/u*² = 2 f/(1 + 5.3 f^(5/3))`.
 
 All spectra are **one-sided** in cyclic frequency `n` [Hz]: `σ_u² = ∫_0^∞ S(n) dn`,
 `S` in [m²/s²/Hz]. The paper prints the Kaimal spectrum in angular frequency; the cyclic
@@ -17,12 +22,24 @@ import numpy as np
 from .._checks import check_positive, is_concrete
 from .._types import Array, ArrayLike, Float
 
+COMPONENTS = ("u", "v", "w")  # along the mean wind, lateral, vertical
 VON_KARMAN_CONSTANT = 0.4  # K in u* = K U / ln(z / z0) (docs/method.md §2)
 # ∫_0^∞ 4 dx / (1 + 70.8 x²)^(5/6) = 4 sqrt(π) Γ(1/3) / (2 sqrt(70.8) Γ(5/6)) = 0.99985
 # (the customary 70.8 is rounded from 70.78, which would give exactly 1)
 VON_KARMAN_NORM = (
     4.0 * math.sqrt(math.pi) * math.gamma(1 / 3) / (2.0 * math.sqrt(70.8) * math.gamma(5 / 6))
 )
+
+
+# ∫_0^∞ of the Kaimal forms / u*²: 6 (u); 17·3/(2·9.5) (v); 2·5.3^(−3/5)·(3π/5)/sin(3π/5) (w)
+KAIMAL_V_NORM = 17.0 / (9.5 * 2.0 / 3.0)
+KAIMAL_W_NORM = 2.0 * 5.3 ** (-0.6) * (0.6 * math.pi) / math.sin(0.6 * math.pi)
+
+
+def check_component(component: str) -> None:
+    """`ValueError` unless `component` is one of 'u', 'v', 'w'."""
+    if component not in COMPONENTS:
+        raise ValueError(f"component = {component!r}; allowed: 'u', 'v', 'w'")
 
 
 def check_height_above_roughness(height, roughness) -> None:
@@ -71,6 +88,27 @@ def kaimal_psd(frequency, mean_speed, height=3.0, roughness=0.001):
     return 200.0 * (height / mean_speed) * u_star**2 / (1.0 + 50.0 * f) ** (5.0 / 3.0)
 
 
+def kaimal_v_psd(frequency, mean_speed, height=3.0, roughness=0.001):
+    """One-sided Kaimal lateral spectrum `S_v(n)` [m²/s²/Hz]: `n S_v/u*² = 17 f/(1 + 9.5 f)^(5/3)`.
+
+    **Arguments**: as `kaimal_psd` (n [Hz] ≥ 0, U [m/s], z [m], z0 [m]). Finite at 0 Hz;
+    `∫ S_v dn = 2.684 u*²` (Kaimal et al. 1972).
+    """
+    u_star = friction_velocity(mean_speed, height, roughness)
+    f = jnp.asarray(frequency) * height / mean_speed
+    return 17.0 * (height / mean_speed) * u_star**2 / (1.0 + 9.5 * f) ** (5.0 / 3.0)
+
+
+def kaimal_w_psd(frequency, mean_speed, height=3.0, roughness=0.001):
+    """One-sided Kaimal vertical spectrum `S_w(n)` [m²/s²/Hz]: `n S_w/u*² = 2 f/(1 + 5.3 f^(5/3))`.
+
+    **Arguments**: as `kaimal_psd`. `∫ S_w dn = 1.457 u*²` (Kaimal et al. 1972).
+    """
+    u_star = friction_velocity(mean_speed, height, roughness)
+    f = jnp.asarray(frequency) * height / mean_speed
+    return 2.0 * (height / mean_speed) * u_star**2 / (1.0 + 5.3 * f ** (5.0 / 3.0))
+
+
 def von_karman_psd(frequency, mean_speed, std, length_scale):
     """One-sided von Kármán spectrum `S(n)` [m²/s²/Hz] of the longitudinal turbulence.
 
@@ -87,7 +125,7 @@ def von_karman_psd(frequency, mean_speed, std, length_scale):
 
 
 class AbstractSpectrum(eqx.Module):
-    """A one-sided point spectrum `S(n; U)` [m²/s²/Hz] of the longitudinal turbulence.
+    """A one-sided point spectrum `S(n; U)` [m²/s²/Hz] of one turbulence component.
 
     Subclasses implement `__call__(frequency, mean_speed)` (broadcasting, pure JAX) and
     `variance(mean_speed)` (the full-band integral `∫_0^∞ S dn` [m²/s²]).
@@ -105,21 +143,27 @@ class AbstractSpectrum(eqx.Module):
 class Kaimal(AbstractSpectrum):
     """Kaimal spectrum (the paper's, `kaimal_psd`) at `height` z [m] over `roughness` z0 [m].
 
-    Defaults: z = 3 m, z0 = 0.001 m (open country), docs/method.md §2.
+    Defaults: z = 3 m, z0 = 0.001 m (open country), docs/method.md §2. `component`
+    (static): `"u"` (default, the paper's), `"v"` (`kaimal_v_psd`) or `"w"`
+    (`kaimal_w_psd`), Kaimal et al. (1972).
     """
 
     height: Float[Array, ""] = eqx.field(converter=jnp.asarray, default=3.0)
     roughness: Float[Array, ""] = eqx.field(converter=jnp.asarray, default=0.001)
+    component: str = eqx.field(static=True, default="u")
 
     def __check_init__(self):
         check_height_above_roughness(self.height, self.roughness)
+        check_component(self.component)
 
     def __call__(self, frequency, mean_speed):
-        return kaimal_psd(frequency, mean_speed, self.height, self.roughness)
+        psd = {"u": kaimal_psd, "v": kaimal_v_psd, "w": kaimal_w_psd}[self.component]
+        return psd(frequency, mean_speed, self.height, self.roughness)
 
     def variance(self, mean_speed):
-        """`6 u*²` [m²/s²]."""
-        return 6.0 * friction_velocity(mean_speed, self.height, self.roughness) ** 2
+        """`6 u*²` (u), `2.684 u*²` (v), `1.457 u*²` (w) [m²/s²]."""
+        norm = {"u": 6.0, "v": KAIMAL_V_NORM, "w": KAIMAL_W_NORM}[self.component]
+        return norm * friction_velocity(mean_speed, self.height, self.roughness) ** 2
 
 
 class VonKarman(AbstractSpectrum):
