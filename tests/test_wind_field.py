@@ -49,12 +49,12 @@ def test_variance_matches_band_integral(ensemble):
     assert _band(0.0, 1e5) == pytest.approx(6 * u_star**2, rel=1e-3)
 
 
-def _log_bands(freq, psd, lo=0.03, hi=2.0, n=8):
+def _log_bands(freq, psd, lo=0.03, hi=2.0, n=8, target=R.kaimal_np):
     edges = np.geomspace(lo, hi, n + 1)
     out = []
     for a, b in zip(edges[:-1], edges[1:], strict=True):
         sel = (freq >= a) & (freq < b)
-        out.append(psd[..., sel].mean(axis=-1) / np.asarray(W.kaimal_psd(freq[sel], U)).mean())
+        out.append(psd[..., sel].mean(axis=-1) / np.asarray(target(freq[sel], U)).mean())
     return np.array(out)
 
 
@@ -233,6 +233,11 @@ def test_three_components_kaimal():
     # independent components
     for a, b in ((u, v), (u, w), (v, w)):
         assert abs(np.corrcoef(a.ravel(), b.ravel())[0, 1]) < 0.03
+    # Welch PSDs of v and w within 10 % of their Kaimal forms, 8 log bands 0.03–2 Hz
+    for x, psd in ((v, R.kaimal_v_np), (w, R.kaimal_w_np)):
+        freq, est = ss.welch(x, fs=1 / DT, nperseg=1024, axis=-1)
+        ratio = _log_bands(freq, est.mean(axis=(0, 1)), target=psd)
+        assert np.all(np.abs(ratio - 1.0) < 0.10), ratio
 
 
 def test_three_components_iec_sigma_ratios():
