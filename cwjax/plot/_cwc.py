@@ -4,6 +4,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
+from ._common import (
+    DQ_Q,
+    SPEED_AXES_PAD,
+    add_speed_axes,
+    legend_outside,
+    subplots,
+    symbols,
+)
+
 __all__ = ["cwc_figure"]
 
 _STYLE = {"dynamic": "-", "quasi-static": "--"}
@@ -14,11 +23,10 @@ def cwc_figure(rows: Sequence[Mapping], title: str | None = None):
     `critical_wind_m_s`, `wind_model`, `method`, as in `cwc.csv`); returns the figure.
 
     Solid lines: dynamic model; dashed: quasi-static three-mass oracle; one colour per wind
-    model. Speeds in km/h, winds in m/s (the CSV's units).
+    model. Train speed in km/h (mph on the top axis), critical wind in m/s (km/h and mph on
+    the right); the legend sits to the right of those axes.
     """
-    from ._common import subplots
-
-    fig, ax = subplots(figsize=(7.0, 4.5))
+    fig, ax = subplots(figsize=(9.0, 4.8))
     models = list(dict.fromkeys(r["wind_model"] for r in rows))
     methods = list(dict.fromkeys(r["method"] for r in rows))
     for i, wind in enumerate(models):
@@ -41,7 +49,11 @@ def cwc_figure(rows: Sequence[Mapping], title: str | None = None):
             )
     ax.set_xlabel("train speed [km/h]")
     ax.set_ylabel("critical mean wind speed [m/s]")
+    add_speed_axes(ax, "x", "km/h")
+    right = add_speed_axes(ax, "y", "m/s")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
-    ax.set_title(title or "characteristic wind curves (ΔQ/Q0 = 0.9 on the worst running gear)")
+    legend_outside(ax, pad_points=SPEED_AXES_PAD * len(right) + 14.0)
+    text = title or f"characteristic wind curves ({DQ_Q} = 0.9 on the worst running gear)"
+    ax.set_title(symbols(text), fontsize=10)
+    fig.tight_layout()
     return fig

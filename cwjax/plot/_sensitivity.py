@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._common import DQ_Q, Y_Q, speed_text, subplots
+
 __all__ = ["plot_tornado"]
 
-_LABELS = {"unloading": "smooth peak ΔQ/Q", "flange_climb": "smooth peak Y/Q"}
+_LABELS = {"unloading": f"smooth peak {DQ_Q}", "flange_climb": f"smooth peak {Y_Q}"}
 
 
 def plot_tornado(result, outputs=("unloading", "flange_climb")):
@@ -17,8 +19,6 @@ def plot_tornado(result, outputs=("unloading", "flange_climb")):
     among `"unloading"`, `"flange_climb"`. Each bar is annotated with the relative error of
     the autodiff gradient against the central finite difference.
     """
-    from ._common import subplots
-
     fig, axes = subplots(
         1, len(outputs), figsize=(5.2 * len(outputs), 0.45 * len(result.names) + 1.6)
     )
@@ -52,8 +52,9 @@ def plot_tornado(result, outputs=("unloading", "flange_climb")):
         ax.grid(True, axis="x", alpha=0.3)
     pt = result.point
     fig.suptitle(
-        f"case {pt.case}, V = {pt.reference_speed:.2f} m/s, D = {pt.reference_deficiency:.3f} m, "
-        f"U = {pt.mean_wind:g} m/s, twist +1:{pt.twist_ratio:g}, seed {pt.seed} "
+        f"case {pt.case}, {speed_text(pt.reference_speed, 'V')}, "
+        f"cant deficiency D = {pt.reference_deficiency * 1e3:.0f} mm\n"
+        f"{speed_text(pt.mean_wind, 'U')}, twist +1:{pt.twist_ratio:g}, seed {pt.seed} "
         f"({result.mode} mode)",
         fontsize="small",
     )
