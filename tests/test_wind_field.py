@@ -14,6 +14,7 @@ import scipy.signal as ss
 
 import cwjax.wind as W
 from cwjax.wind import _reference as R
+from cwjax.wind._uniform import twiddle_basis
 
 U = 22.0
 DT = 0.1
@@ -147,6 +148,17 @@ def test_explicit_factors_equal_cholesky_path():
     g = W.spectral_factors(pos, DT, U, n_fft=128, max_frequency=FMAX, coherence=plain, jitter=1e-12)
     ua, ub = (np.asarray(W.synthesize(jax.random.key(4), x, 700)) for x in (f, g))
     assert np.abs(ua - ub).max() < 1e-10
+
+
+@pytest.mark.parametrize(("n_p", "n_fft", "n_t"), [(100, 8192, 8192), (8, 128, 700), (5, 64, 50)])
+def test_separated_twiddle_is_exact_to_rounding(n_p, n_fft, n_t):
+    # exp(2πi α_m p / M) = Σ_r C[b, m, r] V[r, q], p = b M + q (Jacobi–Anger, 18 terms)
+    c, v = twiddle_basis(n_p, n_fft, n_t)
+    alpha = (np.arange(n_p) + 1.0) / n_p
+    exact = np.exp(2j * np.pi * np.outer(alpha, np.arange(n_t)) / n_fft)
+    approx = np.concatenate([c[b] @ v for b in range(c.shape[0])], axis=1)[:, :n_t]
+    assert c.shape[-1] == 18
+    assert np.abs(approx - exact).max() < 1e-14
 
 
 def test_keys_identity_independence_and_vmap(factors, ensemble):

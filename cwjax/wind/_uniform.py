@@ -109,14 +109,14 @@ def twiddle_basis(n_points: int, n_fft: int, n_times: int):
     is below `TWIDDLE_TAIL` (module docstring, Jacobi–Anger).
     """
     z = np.pi / 2.0
-    r = 1
-    log_term = 0.0  # log of the bound (π/4)^r / r! on |J_r(π/2)|
-    while True:
-        log_term = r * np.log(z / 2.0) - scipy.special.gammaln(r + 1.0)
-        if 2.0 * np.exp(log_term) / (1.0 - z / 2.0 / (r + 1.0)) < TWIDDLE_TAIL:
-            break
-        r += 1
-    n_terms = r
+
+    def tail(r):  # bound on Σ_{k≥r} ε_k |J_k(π/2)|, from |J_k(z)| ≤ (z/2)^k / k!
+        first = np.exp(r * np.log(z / 2.0) - scipy.special.gammaln(r + 1.0))
+        return 2.0 * first / (1.0 - z / 2.0 / (r + 1.0))
+
+    n_terms = 1
+    while tail(n_terms) >= TWIDDLE_TAIL:
+        n_terms += 1
     q_len = min(n_fft, n_times)
     n_blocks = -(-n_times // n_fft)
     alpha = (np.arange(n_points) + 1.0) / n_points
