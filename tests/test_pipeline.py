@@ -174,7 +174,9 @@ def test_gradients_match_central_differences():
     x0 = jnp.stack([getattr(p, n) for n in NAMES])
     value = eqx.filter_jit(response)
     grad = jax.jit(jax.grad(response))(x0)
-    assert float(cw.run(spec, p).peak_unloading_ratio) < 0.95  # not at lift-off
+    # not at lift-off (the smooth peak bounds the peak from above; `value` is compiled for
+    # the differences anyway, a separate `cw.run(spec, p)` would be a third program)
+    assert float(value(x0)) < 0.95
     for i, name in enumerate(NAMES):
         h = RELATIVE_STEP * abs(float(x0[i]))
         e = jnp.zeros(4).at[i].set(h)

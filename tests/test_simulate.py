@@ -23,7 +23,10 @@ def vehicle():
 # One configuration and one input structure for (almost) every run, so the compiled solve
 # is shared: a fixed step (stable for this model, no accept/reject decisions, so results are
 # smooth in the inputs and bitwise reproducible under vmap).
-CONFIG = SimulationConfig(constant_step=5e-4, load_ramp=10.0)
+# The step budget is explicit (the 40 m/s runs need ≈ 2 900 steps) so that the batched
+# program of test_vmap_equals_loop also serves test_failure_report_in_a_batch, where an
+# 8 m/s member runs out of it.
+CONFIG = SimulationConfig(constant_step=5e-4, load_ramp=10.0, max_steps=5000)
 
 
 STRAIGHT = cw.track.straight(LENGTH)  # built outside any trace: its length stays concrete
@@ -39,7 +42,7 @@ def track():
     return make_track(0.0)
 
 
-def side_loads(force, duration=2.0, dt=0.01):
+def side_loads(force, duration=8.0, dt=0.01):
     t = np.arange(int(round(duration / dt)) + 1) * dt
     f = jnp.asarray(force, dtype=float) * jnp.ones(t.shape)
     z = jnp.zeros(t.shape)
@@ -103,11 +106,15 @@ def test_mirrored_wind_mirrors_response(windy):
     np.testing.assert_allclose(np.asarray(minus.car_roll), -np.asarray(plus.car_roll), atol=1e-12)
 
 
+def _batch(vehicle, track, speeds, forces):
+    """Runs vmapped over (speed, side force): one compiled program for the batch tests."""
+    run = lambda v, f: cw.simulate(vehicle, track, v, side_loads(f), config=CONFIG)  # noqa: E731
+    return jax.vmap(run)(jnp.asarray(speeds, dtype=float), jnp.asarray(forces, dtype=float))
+
+
 def test_vmap_equals_loop(vehicle, track):
     forces = jnp.array([-20e3, 10e3, 35e3])
-    batch = jax.vmap(lambda f: cw.simulate(vehicle, track, SPEED, side_loads(f), config=CONFIG))(
-        forces
-    )
+    batch = _batch(vehicle, track, [SPEED] * 3, forces)
     assert failure_report(batch) == []
     assert batch.Q.shape[0] == 3
     for i, f in enumerate(forces):
@@ -117,15 +124,14 @@ def test_vmap_equals_loop(vehicle, track):
 
 
 def test_failure_report_in_a_batch(vehicle, track):
-    config = SimulationConfig(max_steps=5000, constant_step=5e-4)
-    speeds = jnp.array([40.0, 8.0])  # the slow run lasts 7.3 s and needs 14 600 steps
-    batch = jax.vmap(lambda v: cw.simulate(vehicle, track, v, config=config))(speeds)
+    # the slow run lasts 7.3 s and needs 14 600 steps of the 5 000 in CONFIG
+    batch = _batch(vehicle, track, [SPEED, 8.0, SPEED], [0.0, 0.0, 0.0])
     report = failure_report(batch)
     assert [r["case"] for r in report] == [1]
     assert report[0]["result"] == 1 and "maximum number" in report[0]["reason"]
     # 5000 steps of 0.5 ms at 8 m/s: 20 m from the start at 10.78 m
     assert 10.78 + 19.0 <= report[0]["distance_reached"] <= 10.78 + 20.5
-    assert bool(batch.ok[0]) and not bool(batch.ok[1])
+    assert bool(batch.ok[0]) and not bool(batch.ok[1]) and bool(batch.ok[2])
 
 
 def test_single_failed_run_raises(vehicle, track, monkeypatch):

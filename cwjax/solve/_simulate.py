@@ -313,6 +313,27 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
     )
 
 
+def _strongly_typed(tree, *, python_floats=False):
+    """`tree` with its floating-point array leaves strongly typed (`weak_type=False`), and,
+    with `python_floats`, its Python `float` leaves as float64 arrays.
+
+    The compiled solve is keyed on the static leaves and on each array's dtype *and* weak
+    type: without this, a vehicle built from Python scalars (weakly typed arrays) and the
+    same vehicle with one parameter replaced by `np.float64(…)` or by a Python `0.0` (a
+    static leaf to `eqx.filter_jit`) compiled three programs for one model. Values are
+    unchanged (float64 → float64); inside a trace this is one `convert_element_type`.
+    """
+
+    def one(x):
+        if python_floats and isinstance(x, float):
+            return jnp.asarray(x, dtype=float)
+        if isinstance(x, jax.Array) and jnp.issubdtype(x.dtype, jnp.floating):
+            return jnp.asarray(x, dtype=x.dtype)
+        return x
+
+    return jax.tree_util.tree_map(one, tree)
+
+
 def _concrete_float(x):
     return float(np.asarray(x)) if is_concrete(x) else None
 
@@ -391,15 +412,18 @@ def simulate(vehicle, track, speed, loads=None, *, config: SimulationConfig = _D
             )
     if config.max_steps is not None:
         max_steps = int(config.max_steps)
-    elif config.constant_step is not None:
-        max_steps = int(math.ceil(duration / config.constant_step)) + 10
     else:
         # a power of two, so that nearby speeds or lengths share one compiled function
-        max_steps = 1 << int(math.ceil(math.log2(config.steps_per_second * duration + 2000)))
+        # (`max_steps` is static; the loop stops at the end of the run, not at the budget)
+        if config.constant_step is not None:
+            needed = math.ceil(duration / config.constant_step) + 10
+        else:
+            needed = config.steps_per_second * duration + 2000
+        max_steps = 1 << int(math.ceil(math.log2(needed)))
     inputs = RunInputs(
-        vehicle=vehicle,
-        track=track,
-        loads=loads,
+        vehicle=_strongly_typed(vehicle, python_floats=True),
+        track=_strongly_typed(track),
+        loads=_strongly_typed(loads),
         speed=jnp.asarray(speed, dtype=float),
         start=jnp.asarray(start, dtype=float),
         ramp=config.load_ramp,

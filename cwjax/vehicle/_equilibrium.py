@@ -68,7 +68,11 @@ def equilibrium(inputs: RunInputs, q=None, *, t=0.0, iterations=25):
     **Arguments**: `inputs` (`RunInputs`); `q` (31,) initial guess (default
     `initial_guess`); `t` [s]; `iterations` (static) Newton steps.
     **Returns** `(q, residual_norm)`: the equilibrium positions and the max-norm of the
-    final residual accelerations [m/s², rad/s²].
+    residual accelerations [m/s², rad/s²] at the last Newton iterate before its final step
+    (the residual comes out of the same forward-mode pass as the Jacobian, so the program
+    evaluates the model once per iteration and never again after the loop: 2 instead of 4
+    copies of it in the compiled program; once Newton has converged this bounds the
+    residual of the returned `q`).
     """
     if q is None:
         q = initial_guess(inputs.vehicle)
@@ -79,14 +83,19 @@ def equilibrium(inputs: RunInputs, q=None, *, t=0.0, iterations=25):
 def _newton(inputs, q, *, t, iterations):
     limit = jnp.asarray(_STEP_LIMIT)
 
-    def step(q, _):
-        r, jac = residual(inputs, q, t), jax.jacfwd(lambda x: residual(inputs, x, t))(q)
+    def value_and_jacobian(x):
+        r = residual(inputs, x, t)
+        return r, r
+
+    def step(carry, _):
+        q, _ = carry
+        jac, r = jax.jacfwd(value_and_jacobian, has_aux=True)(q)
         dq = jnp.linalg.solve(jac, r)
         scale = jnp.minimum(1.0, jnp.min(limit / (jnp.abs(dq) + 1e-300)))
-        return q - scale * dq, None
+        return (q - scale * dq, r), None
 
-    q, _ = jax.lax.scan(step, q, None, length=iterations)
-    return q, jnp.max(jnp.abs(residual(inputs, q, t)))
+    (q, r), _ = jax.lax.scan(step, (q, jnp.zeros_like(q)), None, length=iterations)
+    return q, jnp.max(jnp.abs(r))
 
 
 @_newton.def_jvp
