@@ -55,6 +55,7 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from .. import track as tr
+    from ..pipeline import CASE_DIRECTION
     from ..plot._track import plot_track
     from ..track._dataset import track_dataset
 
@@ -83,7 +84,11 @@ def run(args: argparse.Namespace) -> int:
     stage = OutputFolder(args.out)  # checked before anything is computed
     with stage:
         for case in cases:
-            track = tr.paper_track(case, twist_ratio=ratio, length=args.length_m)
+            # the curve hand of the paper runs (CASE_DIRECTION: A and B right-hand, C left)
+            direction = CASE_DIRECTION[case]
+            track = tr.paper_track(
+                case, twist_ratio=ratio, length=args.length_m, direction=direction
+            )
             if args.irregularities != "none":
                 key = jax.random.fold_in(jax.random.key(args.seed), "ABC".index(case))
                 irr = tr.random_irregularities(key, args.length_m, spectrum=args.irregularities)
@@ -91,6 +96,7 @@ def run(args: argparse.Namespace) -> int:
             c = tr.PAPER_CASES[case]
             attrs = {
                 "case": case,
+                "direction": direction,
                 "radius_m": float(c.radius),
                 "speed_m_s": float(c.speed),
                 "applied_cant_m": float(c.cant),
