@@ -35,10 +35,11 @@ def test_track_cli_writes_plot_and_table(tmp_path, capsys):
     kappa = np.array([float(r["curvature_1_per_m"]) for r in rows])
     cant = np.array([float(r["cant_m"]) for r in rows])
     assert s[0] == 0.0 and s[-1] == 700.0 and len(s) == 1401
-    assert abs(kappa.max() - 1.0 / 500.0) < 1e-15
+    # case B runs on a right-hand curve in the paper study: curvature and cant negative
+    assert kappa.max() == 0.0 and abs(kappa.min() + 1.0 / 500.0) < 1e-15
     # case B: applied cant = 1.5·(70 mph)²/(g·500) − 0.150 m
     v = 70 * 0.44704
-    assert abs(cant.max() - (1.5 * v * v / (9.80665 * 500.0) - 0.150)) < 1e-12
+    assert abs(cant.min() + (1.5 * v * v / (9.80665 * 500.0) - 0.150)) < 1e-12
     assert "wrote" in capsys.readouterr().out
 
 
