@@ -65,18 +65,34 @@ def test_welch_ensemble_spectrum_matches_kaimal(ensemble):
     assert np.all(np.abs(ratio - 1.0) < 0.10), ratio
 
 
-@pytest.mark.parametrize("j", [1, 2])  # 20 m and 40 m
-def test_coherence_matches_davenport(ensemble, j):
-    kw = dict(fs=1 / DT, nperseg=512, axis=-1)
-    freq, sxy = ss.csd(ensemble[:, 0], ensemble[:, j], **kw)
-    _, sxx = ss.welch(ensemble[:, 0], **kw)
-    _, syy = ss.welch(ensemble[:, j], **kw)
-    coh = sxy.real.mean(0) / np.sqrt(sxx.mean(0) * syy.mean(0))
+def _co_coherence(ens, j, k, dt=DT, nperseg=512):
+    """Ensemble co-coherence of points j and k of `ens` (seeds, points, times)."""
+    kw = dict(fs=1 / dt, nperseg=nperseg, axis=-1)
+    freq, sxy = ss.csd(ens[:, j], ens[:, k], **kw)
+    _, sxx = ss.welch(ens[:, j], **kw)
+    _, syy = ss.welch(ens[:, k], **kw)
+    return freq, sxy.real.mean(0) / np.sqrt(sxx.mean(0) * syy.mean(0))
+
+
+def _lag_coherence(ens, lag):
+    """Co-coherence at a separation of `lag` points, averaged over every such pair (the
+    field is homogeneous along the track)."""
+    pairs = [_co_coherence(ens, k, k + lag) for k in range(ens.shape[1] - lag)]
+    return pairs[0][0], np.mean([c for _, c in pairs], axis=0)
+
+
+def _check_davenport_bands(ens, j):
+    freq, coh = _lag_coherence(ens, j)
     target = np.asarray(W.davenport_coherence(freq, 20.0 * j, U))
     edges = np.geomspace(0.03, 1.0, 6)
     for a, b in zip(edges[:-1], edges[1:], strict=True):
         sel = (freq >= a) & (freq < b)
         assert abs(coh[sel].mean() - target[sel].mean()) < 0.05, (a, b)
+
+
+@pytest.mark.parametrize("j", [1, 2])  # 20 m and 40 m
+def test_coherence_matches_davenport(ensemble, j):
+    _check_davenport_bands(ensemble, j)
 
 
 def test_one_record_is_ergodic():
@@ -245,11 +261,14 @@ def test_three_components_kaimal():
     # independent components
     for a, b in ((u, v), (u, w), (v, w)):
         assert abs(np.corrcoef(a.ravel(), b.ravel())[0, 1]) < 0.03
-    # Welch PSDs of v and w within 10 % of their Kaimal forms, 8 log bands 0.03–2 Hz
+    # Welch PSDs of v and w within 10 % of their Kaimal forms, 8 log bands 0.03–2 Hz, and
+    # their co-coherences at 20 m and 40 m within 0.05 of Davenport
     for x, psd in ((v, R.kaimal_v_np), (w, R.kaimal_w_np)):
         freq, est = ss.welch(x, fs=1 / DT, nperseg=1024, axis=-1)
         ratio = _log_bands(freq, est.mean(axis=(0, 1)), target=psd)
         assert np.all(np.abs(ratio - 1.0) < 0.10), ratio
+        for j in (1, 2):
+            _check_davenport_bands(x, j)
 
 
 def test_three_components_iec_sigma_ratios():
@@ -270,15 +289,12 @@ def test_three_components_iec_sigma_ratios():
     s_u, s_v, s_w = (np.sqrt((x**2).mean()) for x in (u, v, w))
     assert s_v / s_u == pytest.approx(0.8, rel=0.05)
     assert s_w / s_u == pytest.approx(0.5, rel=0.05)
-    # the IEC coherence of u between neighbours (40 m) in the ensemble, 0.03–0.3 Hz
-    kw = dict(fs=1 / dt, nperseg=1024, axis=-1)
-    freq, sxy = ss.csd(u[:, 0], u[:, 1], **kw)
-    _, sxx = ss.welch(u[:, 0], **kw)
-    _, syy = ss.welch(u[:, 1], **kw)
-    coh = sxy.real.mean(0) / np.sqrt(sxx.mean(0) * syy.mean(0))
-    target = np.asarray(spec.coherence()(freq, 40.0, u_mean))
-    sel = (freq >= 0.03) & (freq < 0.3)
-    assert abs(coh[sel].mean() - target[sel].mean()) < 0.05
+    # the IEC coherence of each component between neighbours (40 m), 0.03–0.3 Hz
+    for x, c in ((u, "u"), (v, "v"), (w, "w")):
+        freq, coh = _co_coherence(x, 0, 1, dt=dt, nperseg=1024)
+        target = np.asarray(W.component_spectrum(spec, c).coherence()(freq, 40.0, u_mean))
+        sel = (freq >= 0.03) & (freq < 0.3)
+        assert abs(coh[sel].mean() - target[sel].mean()) < 0.05, c
 
 
 @pytest.mark.parametrize(
