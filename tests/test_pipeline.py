@@ -74,6 +74,10 @@ def test_bad_input_is_refused_before_compiling(spec, params):
         ValueError, match=r"speed = 20 m/s is outside the allowed range \[30, 150\]"
     ):
         cw.run(spec, params.replace(speed=20.0))
+    # case A's 150 mm deficiency at 30 m/s: balance cant 1.5·30²/(g·1000) = 137.7 mm, so
+    # the applied cant would be −12.3 mm (the curve canted outwards)
+    with pytest.raises(ValueError, match=r"applied cant = -12\.3 mm .* is negative"):
+        cw.run(spec, params.replace(speed=30.0))
     with pytest.raises(TypeError, match=r"spec is a NoneType; allowed: cwjax.RunSpec"):
         cw.run(None, params)
     # a turbulent run needs its field unless it is calm

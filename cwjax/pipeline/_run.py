@@ -25,8 +25,9 @@ __all__ = ["run", "run_on_loads", "check_run", "solve_run"]
 
 def check_run(spec: RunSpec, params: RunParams) -> None:
     """Checks of a run that need both halves (concrete values only; before any compile):
-    the speed must not be below `spec.min_speed` (the grids would not cover the run) and
-    the vehicle's geometry must be the one the spec's timing was built for."""
+    the speed must not be below `spec.min_speed` (the grids would not cover the run), the
+    applied cant (balance cant at this speed minus the cant deficiency) must not be negative,
+    and the vehicle's geometry must be the one the spec's timing was built for."""
     if not isinstance(spec, RunSpec):
         raise TypeError(f"spec is a {type(spec).__name__}; allowed: cwjax.RunSpec")
     if not isinstance(params, RunParams):
@@ -38,6 +39,20 @@ def check_run(spec: RunSpec, params: RunParams) -> None:
                 f"speed = {float(v.min()):g} m/s is outside the allowed range "
                 f"[{spec.min_speed:g}, 150] m/s of this spec (RunSpec.paper(min_speed=...) "
                 "sizes the wind and load grids for the slowest run)"
+            )
+    if is_concrete((params.speed, params.radius, params.cant_deficiency)):
+        cant = np.asarray(params.applied_cant, float)
+        if np.any(cant < -1e-12):
+            i = int(np.argmin(cant))
+            pick = lambda x: float(np.broadcast_to(np.asarray(x, float), cant.shape).flat[i])  # noqa: E731
+            balance = pick(params.applied_cant + params.cant_deficiency)
+            raise ValueError(
+                f"applied cant = {1e3 * float(cant.flat[i]):.1f} mm (balance cant "
+                f"{1e3 * balance:.1f} mm at speed {pick(params.speed):g} m/s on radius "
+                f"{pick(params.radius):g} m, minus cant_deficiency "
+                f"{1e3 * pick(params.cant_deficiency):.1f} mm) is negative; allowed: "
+                f"cant_deficiency <= {1e3 * balance:.1f} mm at this speed (a curve canted "
+                "towards its outside is not a track layout)"
             )
     veh = params.vehicle
     if is_concrete((veh.bogie_semi_spacing, veh.semi_wheelbase)):
