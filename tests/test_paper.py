@@ -12,7 +12,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
+import cwjax as cw
 from cwjax.cli import main as cli_main
+from cwjax.pipeline import PaperLayout
 from cwjax.studies import TABLE_COLUMNS, paper_options, paper_study, table_rows
 from cwjax.studies._report import _quiet_level
 
@@ -193,3 +195,44 @@ def test_physics_direction(again):
         rise = windy.mean(0) - calm.mean(0)
         assert np.all(rise[1::2] > 0.0)  # right wheels unload more
         assert np.all(rise[0::2] < 0.0)  # left wheels load up
+
+
+def test_quick_layout_keeps_what_sets_the_peaks():
+    """`PaperLayout.quick()` shortens tangent and curve only (issue 14 §6): transition (so
+    the cant and curvature rates), wind onset ramp, twist shape and filter window are the
+    full layout's."""
+    quick, full = PaperLayout.quick(), PaperLayout()
+    for name in (
+        "transition",
+        "onset_length",
+        "twist_length",
+        "twist_dwell",
+        "twist_recovery",
+        "twist_blend",
+        "window",
+    ):
+        assert getattr(quick, name) == getattr(full, name), name
+    assert quick.length < full.length and quick.lead_in < full.lead_in
+
+
+def test_quick_peak_sits_at_a_twist():
+    """Case A at U = 0 on the quick layout: the peak ΔQ/Q lies at a twist fault, as in the
+    full study, not in the transition. With the old 40 m transition (cant rate 174 mm/s at
+    100 mph) it sat at 76.6 m, in the transition (0.562 against 0.439/0.455 at the twists);
+    the 100 m one (69.6 mm/s) raises the ratio there only a little above the curve's
+    steady level, far less than a 1:126 twist over 3 m does."""
+    spec = cw.RunSpec.paper("A", quick=True)
+    m = cw.run(spec, cw.RunParams.paper("A", mean_wind=0.0, twist_ratio=126.0, seed=0))
+    lay = spec.layout
+    assert bool(m.ok)
+    at = float(m.peak_unloading_at)  # wheel position [m]
+    near = [
+        t - lay.window <= at <= t + lay.twist_length + lay.window
+        for t in (lay.twist_positive_at, lay.twist_negative_at)
+    ]
+    assert any(near), (at, float(m.peak_unloading_ratio))
+    # and the transition's own maximum is well below the twist peak
+    d = np.asarray(m.distance)[:, None] + np.asarray(m.wheel_offset)[None, :]
+    in_transition = (d >= lay.lead_in) & (d <= lay.lead_in + lay.transition)
+    transition_max = float(np.max(np.where(in_transition, np.asarray(m.unloading), -np.inf)))
+    assert transition_max < float(m.peak_unloading_ratio) - 0.05

@@ -90,18 +90,26 @@ class PaperLayout(eqx.Module):
 
     @classmethod
     def quick(cls) -> PaperLayout:
-        """A reduced layout for a fast look and the tests: 320 m of track, the same events
-        scaled down (wind from 80 m, twists at 180 m and 250 m), coarser load step."""
+        """A shorter layout for a fast look and the tests (`cwjax paper --quick`): 370 m.
+
+        What sets the peaks is kept from the full layout — the 100 m transition (so the
+        same cant and curvature rates: 1.56 mm/m, 69.6 mm/s for case A at 100 mph), the
+        50 m wind onset ramp and the twist shape (3 m ramp, 1 m dwell, 30 m return) — and
+        only the tangent and the stretches of full curve are shorter: 30 m tangent,
+        transition 30–130 m, wind faded in over 130–180 m, `+1:N` twist at 250 m, `−1:N`
+        twist at 310 m (the trailing wheelset is out of the first twist's return before the
+        leading one meets the second), 60 m to the end. Coarser load step (0.025 s) and 11
+        stations for the shelter exit. With the old 40 m transition (174 mm/s) the case-A
+        peak at U = 0 sat in the transition; here it sits at a twist, as in the full study
+        (tests/test_paper.py::test_quick_peak_sits_at_a_twist).
+        """
         return cls(
-            length=320.0,
-            lead_in=40.0,
-            transition=40.0,
-            onset=80.0,
-            onset_length=20.0,
-            twist_positive_at=180.0,
-            twist_negative_at=250.0,
-            twist_recovery=20.0,
-            sudden_twist_at=180.0,
+            length=370.0,
+            lead_in=30.0,
+            onset=130.0,
+            twist_positive_at=250.0,
+            twist_negative_at=310.0,
+            sudden_twist_at=250.0,
             loads_dt=0.025,
             sudden_stations=11,
         )

@@ -381,6 +381,13 @@ def _gradient_table(result: PaperResult) -> list[str]:
     return lines + [""]
 
 
+_QUICK_NOTE = (
+    "**Quick run**: a fast look, not the paper study's numbers — fewer runs on a shorter "
+    "track (the full layout's transition, wind onset ramp and twist shape, shorter tangent "
+    "and curve). "
+)
+
+
 def report_markdown(result: PaperResult, layout_text: str, figures=()) -> str:
     """The whole `report.md` as a string."""
     opt = result.options
@@ -389,7 +396,7 @@ def report_markdown(result: PaperResult, layout_text: str, figures=()) -> str:
         "# cwjax paper study: cross-wind derailment risk (Baker, Bouferrouk, Perez & Iwnicki)"
         + (" — QUICK RUN" if opt.quick else ""),
         "",
-        f"{'**Quick run** (reduced matrix and track). ' if opt.quick else ''}"
+        f"{_QUICK_NOTE if opt.quick else ''}"
         f"{len(result.scenarios)} runs, seeds {', '.join(str(s) for s in opt.seeds)}; "
         f"total {t.get('total', float('nan')):.1f} s (fields {t['fields']:.1f} s, loads "
         f"{t['loads']:.1f} s, solves "

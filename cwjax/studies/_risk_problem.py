@@ -75,26 +75,41 @@ def risk_layout() -> PaperLayout:
     simulated distance): 40 m tangent, 40 m transition into the full curve, the constant
     wind faded in over 80–100 m, the `+1:N` twist at 180 m and the `−1:N` twist at 250 m
     with the paper layout's twist shape (3 m ramp, 1 m dwell, 30 m return), loads every
-    0.02 s, 5 wind stations: `PaperLayout.quick()` with the paper's 30 m twist return and
-    0.02 s load step.
+    0.02 s, 5 wind stations, 11 stations for the shelter exit. (The values of
+    `PaperLayout.quick()` before 2026-12-18, kept so that the study's numbers in
+    docs/risk.md stay what this layout gives; its 40 m transition is 2.5× steeper than the
+    paper layout's 100 m.)
     """
-    return dataclasses.replace(PaperLayout.quick(), twist_recovery=30.0, loads_dt=0.02)
+    return PaperLayout(
+        length=320.0,
+        lead_in=40.0,
+        transition=40.0,
+        onset=80.0,
+        onset_length=20.0,
+        twist_positive_at=180.0,
+        twist_negative_at=250.0,
+        sudden_twist_at=180.0,
+        sudden_stations=11,
+    )
 
 
 def quick_risk_layout() -> PaperLayout:
-    """A 160 m section for a fast look and the tests (`cwjax risk --quick`): 20 m tangent,
-    20 m transition, wind faded in over 40–50 m, twists at 80 m and 120 m (20 m return),
-    loads every 0.025 s, 3 wind stations."""
+    """A 280 m section for a fast look and the tests (`cwjax risk --quick`).
+
+    The paper layout's 100 m transition (the same cant rate), 50 m wind onset ramp and
+    twist shape (3 m ramp, 1 m dwell, 30 m return); shorter tangent and full curve: 25 m
+    tangent, transition 25–125 m, the wind faded in over 75–125 m (in the second half of
+    the transition, so that it is full where the curve is), `+1:N` twist at 155 m, `−1:N`
+    twist at 215 m (the trailing wheelset is out of the first return before the leading
+    one meets the second), loads every 0.025 s, 3 wind stations.
+    """
     return PaperLayout(
-        length=160.0,
-        lead_in=20.0,
-        transition=20.0,
-        onset=40.0,
-        onset_length=10.0,
-        twist_positive_at=80.0,
-        twist_negative_at=120.0,
-        twist_recovery=20.0,
-        sudden_twist_at=80.0,
+        length=280.0,
+        lead_in=25.0,
+        onset=75.0,
+        twist_positive_at=155.0,
+        twist_negative_at=215.0,
+        sudden_twist_at=155.0,
         loads_dt=0.025,
         stations=3,
     )
