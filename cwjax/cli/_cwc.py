@@ -18,6 +18,7 @@ from ._common import (
     add_seeds_argument,
     deck_copy,
 )
+from ._progress import add_quiet_argument, reporter_from
 from ._workers import add_workers_argument, workers_from
 
 DEFAULT_SPEEDS_KMH = (120.0, 140.0, 160.0, 180.0, 200.0)
@@ -112,6 +113,7 @@ def register(subparsers) -> None:
     p.add_argument("--no-figures", action="store_true", help="skip cwc.png")
     add_deprecated_alias(p, "--no-figure", "--no-figures")
     add_workers_argument(p)
+    add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
@@ -193,16 +195,17 @@ def _run(args, settings, workers, stage) -> int:
 
     vehicle = getattr(veh_mod, args.vehicle)()
     t0 = time.perf_counter()
-    rows, details = characteristic_wind_curves(
-        vehicle,
-        args.speeds_kmh,
-        wind_models=args.wind_models,
-        methods=args.methods,
-        seeds=args.seeds,
-        settings=settings,
-        progress=lambda s: print(s, flush=True),
-        workers=workers,
-    )
+    with reporter_from(args) as report:
+        rows, details = characteristic_wind_curves(
+            vehicle,
+            args.speeds_kmh,
+            wind_models=args.wind_models,
+            methods=args.methods,
+            seeds=args.seeds,
+            settings=settings,
+            progress=report,
+            workers=workers,
+        )
     wall = time.perf_counter() - t0
     info = dataclasses.asdict(settings) | {
         "vehicle": args.vehicle,

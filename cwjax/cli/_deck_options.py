@@ -11,6 +11,9 @@ import io
 from . import _cwc, _paper, _risk, _sensitivity
 from ._common import is_deprecated
 
+#: Options about the console, not about the study: never deck keys.
+CONSOLE_OPTIONS = frozenset({"quiet"})
+
 #: Study command → the module that registers it.
 STUDY_COMMANDS = {"paper": _paper, "risk": _risk, "sensitivity": _sensitivity, "cwc": _cwc}
 
@@ -24,13 +27,14 @@ def study_parser(kind: str) -> argparse.ArgumentParser:
 
 
 def option_actions(parser: argparse.ArgumentParser) -> dict[str, argparse.Action]:
-    """`{deck key: action}`: every current `--long-option` as `long_option`."""
+    """`{deck key: action}`: every current `--long-option` as `long_option` (not the
+    console's `CONSOLE_OPTIONS`)."""
     return {
         s[2:].replace("-", "_"): a
         for a in parser._actions
         if not is_deprecated(a)
         for s in a.option_strings
-        if s.startswith("--")
+        if s.startswith("--") and s[2:].replace("-", "_") not in CONSOLE_OPTIONS
     }
 
 

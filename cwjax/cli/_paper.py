@@ -13,7 +13,7 @@ from ._common import (
     add_out_argument,
     deck_copy,
 )
-from ._common import progress as _progress
+from ._progress import add_quiet_argument, reporter_from
 from ._workers import add_workers_argument, workers_from
 
 
@@ -36,7 +36,9 @@ def register(subparsers) -> None:
     p.add_argument(
         "--quick",
         action="store_true",
-        help="reduced run: 320 m track, cases A and C, U = 0 and 22 m/s, twist 1:126",
+        help="reduced run for a fast look: 370 m track (the full layout's 100 m transition, "
+        "wind ramp and twist shape, shorter tangent and curve), cases A and C, U = 0 and "
+        "22 m/s, twist 1:126, sudden wind at 22 m/s",
     )
     p.add_argument(
         "--samples",
@@ -77,6 +79,7 @@ def register(subparsers) -> None:
         ),
     )
     add_workers_argument(p)
+    add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
@@ -99,21 +102,22 @@ def run(args: argparse.Namespace) -> int:
         quick=args.quick, seeds=args.samples, seed=args.seed, gradients=args.gradients
     )
     stage = OutputFolder(args.out, keep_partial=True)  # checked before anything compiles
+    report = reporter_from(args)
     t0 = time.perf_counter()
 
     def on_seed(result):
         # after every seed: tables and NetCDF so far into the staging folder (kept if the
         # run fails), so nothing finished is lost
         write_tables(result, stage.dir)
-        _progress(f"saved {len(result.scenarios)} runs so far (in {stage.dir})")
+        report(f"saved {len(result.scenarios)} runs so far (in {stage.dir})")
 
-    with stage:
+    with stage, report:
         vehicle = class365_like()
         if args.track_stiffness_mn_m is not None:
             vehicle = with_track_stiffness(vehicle, 1e6 * args.track_stiffness_mn_m)
-            _progress(f"compliant track: {args.track_stiffness_mn_m:g} MN/m per wheel")
+            report(f"compliant track: {args.track_stiffness_mn_m:g} MN/m per wheel")
         result = paper_study(
-            options, vehicle=vehicle, progress=_progress, on_seed=on_seed, workers=workers
+            options, vehicle=vehicle, progress=report, on_seed=on_seed, workers=workers
         )
         paths = stage.commit(
             write_study(

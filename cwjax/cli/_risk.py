@@ -15,7 +15,7 @@ from ._common import (
     check_twist_ratio,
     deck_copy,
 )
-from ._common import progress as _progress
+from ._progress import add_quiet_argument, reporter_from
 from ._workers import add_workers_argument, workers_from
 
 
@@ -96,10 +96,12 @@ def register(subparsers) -> None:
     p.add_argument(
         "--quick",
         action="store_true",
-        help="a 160 m section instead of 320 m (a fast look; the tests use it)",
+        help="a 280 m section with the paper layout's 100 m transition instead of the "
+        "320 m one (a fast look; the tests use it; its numbers are not the study's)",
     )
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     add_workers_argument(p)
+    add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
@@ -150,17 +152,18 @@ def run(args: argparse.Namespace) -> int:
         layout=quick_risk_layout() if args.quick else risk_layout(),
     )
     memory = None if args.memory_gb is None else args.memory_gb * 1e9
+    report = reporter_from(args)
     t0 = time.perf_counter()
 
     def on_wind(result):
         # after every mean wind: tables and NetCDF so far into the staging folder (kept if
         # the run fails), so nothing finished is lost
         write_risk(result, stage.dir, figures=False)
-        _progress(f"saved {len(result.peaks)} mean wind(s) so far (in {stage.dir})")
+        report(f"saved {len(result.peaks)} mean wind(s) so far (in {stage.dir})")
 
     stage = OutputFolder(args.out, keep_partial=True)  # checked before anything compiles
-    with stage:
-        result = _run_study(args, spec, memory, workers, on_wind)
+    with stage, report:
+        result = _run_study(args, spec, memory, workers, on_wind, report)
         written = write_risk(result, stage.dir, figures=not args.no_figures)
         paths = stage.commit(written + deck_copy(args, stage.dir))
     wall = time.perf_counter() - t0
@@ -186,7 +189,7 @@ def check_mean_winds(winds) -> None:
         raise ValueError(f"--winds-m-s = {' '.join(f'{u:g}' for u in winds)} m/s repeats a value")
 
 
-def _run_study(args, spec, memory, workers, on_wind):
+def _run_study(args, spec, memory, workers, on_wind, report):
     """The Monte Carlo study in this process or on a Dask cluster."""
     from ..studies._monte_carlo import monte_carlo
 
@@ -210,7 +213,7 @@ def _run_study(args, spec, memory, workers, on_wind):
                 client,
                 width=width,
                 confidence=args.confidence,
-                progress=_progress,
+                progress=report,
                 on_wind=on_wind,
             )
         finally:
@@ -225,7 +228,7 @@ def _run_study(args, spec, memory, workers, on_wind):
             memory_bytes=memory,
             devices=args.devices,
             confidence=args.confidence,
-            progress=_progress,
+            progress=report,
             on_wind=on_wind,
             workers=workers,
         )

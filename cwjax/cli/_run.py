@@ -8,7 +8,8 @@ import argparse
 import time
 from pathlib import Path
 
-from ._common import DEFAULT_OUT_ROOT, HelpFormatter, OutputFolder, progress
+from ._common import DEFAULT_OUT_ROOT, HelpFormatter, OutputFolder
+from ._progress import add_quiet_argument, reporter_from
 
 
 def register(subparsers) -> None:
@@ -31,6 +32,7 @@ def register(subparsers) -> None:
         metavar="DIR",
         help=f"output folder (default: {DEFAULT_OUT_ROOT}/<the deck's kind>)",
     )
+    add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
@@ -41,16 +43,17 @@ def run(args: argparse.Namespace) -> int:
     deck = parse_deck(text, args.deck)
     out = args.out if args.out is not None else f"{DEFAULT_OUT_ROOT}/{deck.kind}"
     if deck.kind == "single":
-        return _run_single(deck, text, args.deck, out)
+        return _run_single(deck, text, args.deck, out, reporter_from(args))
     from ._deck_options import deck_defaults, study_parser
 
     parser = study_parser(deck.kind)
     parser.set_defaults(**deck_defaults(parser, deck))
-    study_args = parser.parse_args(["--out", out, "--deck", args.deck])
+    quiet = ["--quiet"] if args.quiet else []
+    study_args = parser.parse_args(["--out", out, "--deck", args.deck, *quiet])
     return int(study_args.func(study_args) or 0)
 
 
-def _run_single(deck, text: str, source: str, out: str) -> int:
+def _run_single(deck, text: str, source: str, out: str, progress) -> int:
     from ..deck import DeckError, single_run
     from ..deck._results import summary, write_single
     from ..pipeline import run as run_pipeline

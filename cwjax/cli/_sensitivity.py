@@ -15,7 +15,7 @@ from ._common import (
     check_twist_ratio,
     deck_copy,
 )
-from ._common import progress as _progress
+from ._progress import add_quiet_argument, reporter_from
 from ._workers import add_workers_argument, workers_from
 
 
@@ -99,6 +99,7 @@ def register(subparsers) -> None:
     p.add_argument("--mc-tau", type=float, default=0.02, help="sigmoid width τ")
     p.add_argument("--no-figures", action="store_true", help="skip tornado.png")
     add_workers_argument(p)
+    add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
@@ -201,11 +202,11 @@ def run(args: argparse.Namespace, *, point=None) -> int:
     names = _parameters(args.parameters)
     if args.mc_seeds:
         exc.check_exceedance_options(args.mc_threshold, args.mc_tau)
-    with OutputFolder(args.out) as stage:  # checked before anything compiles
-        return _run(args, point, names, ladder, workers, stage, t0)
+    with OutputFolder(args.out) as stage, reporter_from(args) as report:  # --out checked first
+        return _run(args, point, names, ladder, workers, stage, t0, report)
 
 
-def _run(args, point, names, ladder, workers, stage, t0) -> int:
+def _run(args, point, names, ladder, workers, stage, t0, report) -> int:
     from ..io import write_csv, write_text
     from ..studies import _exceedance as exc
     from ..studies import _sensitivity as sens
@@ -216,7 +217,7 @@ def _run(args, point, names, ladder, workers, stage, t0) -> int:
         problem,
         mode=args.mode,
         relative_steps=None if args.fd_step is None else {n: args.fd_step for n in names},
-        progress=_progress,
+        progress=report,
         workers=workers,
     )
     out = stage.dir
@@ -236,12 +237,12 @@ def _run(args, point, names, ladder, workers, stage, t0) -> int:
     if ladder is not None:
         from ..studies import _fd_ladder
 
-        rows = _fd_ladder.fd_ladder(problem, result, ladder, progress=_progress)
+        rows = _fd_ladder.fd_ladder(problem, result, ladder, progress=report)
         paths.append(write_csv(out / "fd_ladder.csv", rows, _fd_ladder.LADDER_COLUMNS))
         summary["fd_ladder_steps"] = list(ladder)
     if args.mc_seeds:
         seeds = list(range(point.seed, point.seed + args.mc_seeds))
-        _progress(f"Monte Carlo exceedance over seeds {seeds[0]}..{seeds[-1]}")
+        report(f"Monte Carlo exceedance over seeds {seeds[0]}..{seeds[-1]}")
         reals = [sens.realisation(problem, s) for s in seeds]
         mc = exc.exceedance_probability(
             problem, reals, args.mc_threshold, args.mc_tau, mode=args.mode

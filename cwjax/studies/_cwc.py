@@ -500,6 +500,7 @@ def characteristic_wind_curves(
     so the critical winds do not depend on `workers` (bit for bit).
     """
     from ._pool import Workers, check_workers
+    from ._progress import count
 
     workers = check_workers(workers)
     settings = settings or CWCSettings()
@@ -526,8 +527,12 @@ def characteristic_wind_curves(
             return f"turbulent_seed{seed}"
         return wind
 
+    done = [0]
+
     def finished(i, outs):
         kmh, _, wind, seed = units[i]
+        done[0] += 1
+        count(progress, done[0], len(units), "CWC speeds × winds")
         for method, out in outs:
             if progress:
                 progress(
@@ -537,6 +542,7 @@ def characteristic_wind_curves(
                 )
 
     enable_compile_cache()
+    count(progress, 0, len(units), "CWC speeds × winds")
     with Workers(workers) as pool:
         results = pool.map(
             _cwc_unit,

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._checks import check_range
+from ._progress import count
 from ._sensitivity import (
     Evaluator,
     SensitivityProblem,
@@ -63,6 +64,8 @@ def fd_ladder(
     ev = Evaluator(problem, result.mode if mode is None else mode)
     x0 = np.asarray(problem.x0, dtype=float)
     rows = []
+    total = len(names) * len(steps)
+    count(progress, 0, total, "FD ladder steps")
     for name in names:
         i = problem.names.index(name)
         for r in steps:
@@ -80,6 +83,7 @@ def fd_ladder(
                 f"{row['relative_error_unloading']:.1e}), Y/Q rel. error "
                 f"{row['relative_error_flange_climb']:.1e}"
             )
+            count(progress, len(rows), total, "FD ladder steps")
     return rows
 
 

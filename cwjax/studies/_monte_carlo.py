@@ -41,6 +41,7 @@ from ..aero import class365_leading_car
 from ..solve import failure_report, simulate
 from ..vehicle import class365_like
 from ._compile_cache import enable_compile_cache
+from ._progress import count
 from ._risk_problem import (  # noqa: F401 (re-exported: the CLI and tests import them here)
     DEFAULT_SAMPLES,
     DEFAULT_WINDS,
@@ -145,13 +146,16 @@ def run_seeds(
     width: int,
     mesh=None,
     progress: Callable[[str], None] | None = None,
+    counted: tuple[int, int] | None = None,
 ) -> Peaks:
     """`Peaks` (NumPy, in the order of `seeds`) at `problem`'s mean wind.
 
     Seeds go in blocks of `width × devices` (`mesh`: a `cwjax.studies._sharding.seed_mesh`,
     `None` for one device, each device then runs `width`); the last block is padded with
     repeats of its last seed and the padding discarded, so one compiled function serves
-    every block.
+    every block. `progress` gets a line per block and, if it counts
+    (`cwjax.studies._progress`), the realisations done: of these seeds, or with `counted
+    = (done before, total)` of a whole study.
     """
 
     seeds = np.asarray(seeds, np.int64).reshape(-1)
@@ -165,6 +169,8 @@ def run_seeds(
         fn = sharded_peaks(mesh, problem)
     block = int(width) * n_dev
     say = progress or (lambda msg: None)
+    before, total = (0, int(seeds.size)) if counted is None else counted
+    count(progress, before, total, "realisations")
     out = []
     for b0 in range(0, seeds.size, block):
         part = seeds[b0 : b0 + block]
@@ -176,6 +182,7 @@ def run_seeds(
             f"U = {problem.mean_wind:g} m/s: {b0 + part.size}/{seeds.size} realisations "
             f"({time.perf_counter() - t0:.1f} s for a block of {block})"
         )
+        count(progress, before + b0 + part.size, total, "realisations")
     return concat_peaks(out)
 
 
@@ -321,14 +328,23 @@ def monte_carlo(
             on_wind(state["result"])
 
     enable_compile_cache()
+    total = len(spec.mean_winds) * spec.samples
     if workers == 1:
-        for u in spec.mean_winds:
+        for i, u in enumerate(spec.mean_winds):
             t0 = time.perf_counter()
-            peaks[u] = run_seeds(problems[u], spec.seeds, width=width, mesh=mesh, progress=say)
+            peaks[u] = run_seeds(
+                problems[u],
+                spec.seeds,
+                width=width,
+                mesh=mesh,
+                progress=progress,
+                counted=(i * spec.samples, total),
+            )
             timings[f"wind_{u:g}_s"] = time.perf_counter() - t0
             wind_done(u)
         return state["result"]
-    _pooled_winds(spec, problems, width, workers, peaks, timings, t_start, wind_done, say)
+    count(progress, 0, total, "realisations")
+    _pooled_winds(spec, problems, width, workers, peaks, timings, t_start, wind_done, progress)
     return state["result"]
 
 
@@ -339,11 +355,14 @@ def _risk_block(payload) -> Peaks:
     return run_seeds(problem, seeds, width=width)
 
 
-def _pooled_winds(spec, problems, width, workers, peaks, timings, t_start, wind_done, say):
+def _pooled_winds(spec, problems, width, workers, peaks, timings, t_start, wind_done, progress):
     """Every block of `width` seeds of every wind over `workers` processes, merged back in
     seed order; `wind_done(u)` for each wind in order as soon as it and the ones before it
     are complete."""
     from ._pool import Workers
+
+    say = progress or (lambda msg: None)
+    done = [0]
 
     seeds = spec.seeds
     blocks = [seeds[i : i + width] for i in range(0, seeds.size, width)]
@@ -363,6 +382,8 @@ def _pooled_winds(spec, problems, width, workers, peaks, timings, t_start, wind_
                 f"U = {u:g} m/s: {len(blocks) - left[u]}/{len(blocks)} blocks of {width} "
                 f"realisations ({time.perf_counter() - t_start:.1f} s)"
             )
+            done[0] += len(units[i][1])
+            count(progress, done[0], seeds.size * len(spec.mean_winds), "realisations")
             timings["worker_processes"] = float(len(pool.pids))
             while pending and left[pending[0]] == 0:
                 w = pending.pop(0)

@@ -17,7 +17,6 @@ of the seed and the mean wind), so a run's result never depends on the batch it 
 from __future__ import annotations
 
 import dataclasses
-import threading
 import time
 from collections.abc import Callable
 
@@ -33,6 +32,7 @@ from ..solve import failure_report
 from ..vehicle import class365_like
 from ._compile_cache import enable_compile_cache
 from ._pool import Workers, check_workers
+from ._progress import Heartbeat, count
 from ._scenarios import PaperLayout, Scenario, paper_scenarios, scenario_track
 from ._sweep import RunMetrics, run_one, settings_for
 from ._winds import (
@@ -150,30 +150,6 @@ def _track_model(vehicle) -> str:
     return f"compliant track, {float(kt) / 1e6:g} MN/m per wheel in series with the contact"
 
 
-class _Heartbeat:
-    """Prints `message … elapsed` every `every` s while a blocking call runs."""
-
-    def __init__(self, progress, message, every=15.0):
-        self.progress, self.message, self.every = progress, message, every
-        self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._run, daemon=True)
-
-    def _run(self):
-        t0 = time.perf_counter()
-        while not self._stop.wait(self.every):
-            self.progress(f"  … {self.message}: {time.perf_counter() - t0:.0f} s")
-
-    def __enter__(self):
-        if self.progress is not None:
-            self._thread.start()
-        return self
-
-    def __exit__(self, *exc):
-        self._stop.set()
-        if self._thread.is_alive():
-            self._thread.join()
-
-
 def _to_numpy(tree):
     return jax.tree.map(np.asarray, tree)
 
@@ -284,6 +260,7 @@ def paper_study(
     timing = run_timing(layout, vehicle, coefficients, first)
     settings = settings_for(timing, layout)
     n_runs = len(first)
+    total_runs = n_runs * len(options.seeds)
     say(
         f"paper study: {n_runs} runs per seed × {len(options.seeds)} seed(s), track "
         f"{layout.length:g} m, run {timing.start:g}–{timing.end:g} m, slowest run "
@@ -306,18 +283,21 @@ def paper_study(
             seed_metrics: list = [None] * len(scenarios)
             t0 = time.perf_counter()
             done = [0]
+            before = len(all_scen)  # runs of the earlier seeds
+            count(progress, before, total_runs, "paper runs")
 
-            def finished(i, res, seed=seed, scenarios=scenarios, t0=t0, done=done):
+            def finished(i, res, scenarios=scenarios, t0=t0, done=done, before=before):
                 out = res[0]
                 done[0] += 1
                 say(
                     f"{scenarios[i].label} done ({done[0]}/{len(scenarios)}, "
                     f"{int(out.num_steps[0])} solver steps, {time.perf_counter() - t0:.1f} s)"
                 )
+                count(progress, before + done[0], total_runs, "paper runs")
 
             msg = f"seed {seed}: solving {len(scenarios)} runs on {pool.n} worker(s)"
             say(msg + " (the first run of every worker compiles)")
-            with _Heartbeat(progress, msg):
+            with Heartbeat(progress, msg):
                 results = pool.map(
                     _paper_run,
                     [

@@ -497,6 +497,7 @@ def sensitivity_study(
     `RuntimeError` if the run at the point fails (a gradient of a failed run means nothing).
     """
     from ._pool import Workers, check_workers
+    from ._progress import count
 
     workers = check_workers(workers)
     say = progress or (lambda msg: None)
@@ -533,15 +534,22 @@ def sensitivity_study(
             )
         say(f"{mode}-mode gradients in {timings['gradient_first_call']:.1f} s (incl. compile)")
 
+    done = [0]
+
+    def evaluated(i, res):
+        done[0] += 1
+        count(progress, done[0], len(payloads), "gradient + FD runs")
+
+    count(progress, 0, len(payloads), "gradient + FD runs")
     with Workers(workers) as pool:
         if pool.n == 1:  # the gradient first: a failed point stops before any FD run
-            resp, grads = pool.map(_evaluation, payloads[:1], labels[:1])[0]
+            resp, grads = pool.map(_evaluation, payloads[:1], labels[:1], on_result=evaluated)[0]
             check_point(resp, grads)
             t_fd = time.perf_counter()
-            values = pool.map(_evaluation, payloads[1:], labels[1:])
+            values = pool.map(_evaluation, payloads[1:], labels[1:], on_result=evaluated)
         else:
             t_fd = t0
-            out = pool.map(_evaluation, payloads, labels)
+            out = pool.map(_evaluation, payloads, labels, on_result=evaluated)
             resp, grads = out[0]
             check_point(resp, grads)
             values = out[1:]

@@ -39,6 +39,7 @@ from ._monte_carlo import (
     run_seeds,
     summary_line,
 )
+from ._progress import count
 
 __all__ = ["run_on_dask", "run_block", "split_seeds", "local_client"]
 
@@ -127,7 +128,9 @@ def run_on_dask(
     worker_s = 0.0
     pids = set()
     result = None
-    for u in spec.mean_winds:
+    total = len(spec.mean_winds) * spec.samples
+    count(progress, 0, total, "realisations")
+    for k, u in enumerate(spec.mean_winds):
         parts = []
         for fut in as_completed(futures[u]):
             part = fut.result()
@@ -136,6 +139,7 @@ def run_on_dask(
             pids.add(int(part["worker_pid"]))
             done = sum(p["seeds"].size for p in parts)
             say(f"U = {u:g} m/s: {done}/{spec.samples} realisations merged")
+            count(progress, k * spec.samples + done, total, "realisations")
         peaks[u] = _merge(spec, parts)
         timings[f"wind_{u:g}_done_s"] = time.perf_counter() - t_start
         timings["worker_s"] = worker_s
