@@ -262,3 +262,69 @@ def test_bad_loads_inputs():
         cw.aero.unsteady_loads(narrow, seen(u, 0.01))
     with pytest.raises(ValueError, match="wind_seen.u"):
         cw.aero.unsteady_loads(COEF, seen(np.where(np.arange(100)[:, None] == 5, np.nan, u), 0.01))
+
+
+# ---------------------------------------------------------------- wind direction
+
+
+def _quasi_steady_side(u, v, theta):
+    """Quasi-steady side force [N] of a steady wind `u` at angle `theta` to the track for a
+    train at `v`, computed independently of `cwjax.wind.WindSeen`: the air comes at the
+    train at `(v + u cos θ, u sin θ)`, so `U_R² = u² sin²θ + (v + u cos θ)²` and
+    `β = atan(u sin θ / (v + u cos θ))`."""
+    n, a = u * np.sin(theta), v + u * np.cos(theta)
+    beta = np.arctan2(n, a)
+    return 0.5 * RHO * float(COEF.area) * float(COEF.side_coefficient(beta)) * (n * n + a * a)
+
+
+def test_wind_angle_normal_is_the_cross_wind_and_oblique_matches_the_triangle():
+    """θ = 90° gives the loads of the cross wind bit for bit (the angle enters as cos/sin of
+    π/2 − θ, exactly 1 and 0); θ = 0 (from straight ahead) gives no side force from the
+    mean wind and U_R = V + U; an oblique steady wind gives the velocity triangle's
+    quasi-steady side force; d(side force)/dθ agrees with central differences."""
+    rng = np.random.default_rng(4)
+    u = U + rng.normal(0.0, 2.0, (400, 3))
+    stations = (0.0, -10.0, -20.0)
+    base = seen(u, 0.01, stations=stations)
+    normal = cw.wind.WindSeen(
+        base.times, base.stations, base.distance, base.u, U, V, wind_angle=np.pi / 2
+    )
+    for formulation in ("nonlinear", "linear"):
+        a = cw.aero.unsteady_loads(COEF, base, formulation=formulation)
+        b = cw.aero.unsteady_loads(COEF, normal, formulation=formulation)
+        for name in ("side_force", "lift", "roll_moment", "yaw_moment"):
+            np.testing.assert_array_equal(
+                np.asarray(getattr(a, name)), np.asarray(getattr(b, name))
+            )
+    # the pre-angle formula, U_R² = u² + V², β = atan2(u, V)
+    np.testing.assert_array_equal(np.asarray(normal.relative_speed_squared), u**2 + V**2)
+    np.testing.assert_array_equal(np.asarray(normal.yaw), np.arctan2(u, V))
+
+    steady = np.full((200, 1), 15.0)
+    for theta in (0.0, np.pi / 3, 2.0, np.pi / 2):
+        ws = cw.wind.seen_by_train(
+            cw.wind.UniformWind(15.0), 40.0, times=jnp.arange(200) * 0.01, wind_angle=theta
+        )
+        np.testing.assert_array_equal(np.asarray(ws.u), steady)
+        loads = cw.aero.unsteady_loads(COEF, ws, method="none")
+        expected = _quasi_steady_side(15.0, 40.0, theta)
+        np.testing.assert_allclose(np.asarray(loads.side_force), expected, rtol=1e-12, atol=1e-9)
+        if theta == 0.0:
+            assert np.all(np.asarray(loads.side_force) == 0.0)
+            np.testing.assert_allclose(np.asarray(ws.relative_speed), 55.0, rtol=1e-15)
+
+    def side(theta):
+        ws = cw.wind.seen_by_train(
+            cw.wind.UniformWind(15.0), 40.0, times=jnp.arange(50) * 0.01, wind_angle=theta
+        )
+        return jnp.mean(cw.aero.unsteady_loads(COEF, ws, method="none").side_force)
+
+    for theta in (np.pi / 3, np.pi / 2):
+        g = float(jax.grad(side)(theta))
+        h = 1e-6
+        fd = (float(side(theta + h)) - float(side(theta - h))) / (2 * h)
+        assert g == pytest.approx(fd, rel=1e-6)
+    with pytest.raises(ValueError, match=r"wind_angle = 4.0 rad is outside the allowed range"):
+        cw.wind.seen_by_train(
+            cw.wind.UniformWind(15.0), 40.0, times=jnp.arange(5.0), wind_angle=4.0
+        )

@@ -154,7 +154,7 @@ def test_vmap_equals_single_runs(spec, params, single):
     assert abs(float(ms.peak_unloading_ratio[1]) - float(ms.peak_unloading_ratio[0])) > 1e-3
 
 
-NAMES = ("mean_wind", "twist_slope", "speed", "cant_deficiency")
+NAMES = ("mean_wind", "twist_slope", "speed", "cant_deficiency", "wind_angle")
 #: relative central-difference step. The smooth peak is strongly curved where a wheel runs
 #: on its flange; the step ladder at this point (2026-12-18, r = 1e-4, 1e-5, 1e-6, 1e-7):
 #: twist slope FD 81.2, −2.85, −2.077, −2.0695 (AD −2.06945); speed 0.0354, 0.00099,
@@ -183,7 +183,7 @@ def test_gradients_match_central_differences():
     assert float(value(x0)) < 0.95
     for i, name in enumerate(NAMES):
         h = RELATIVE_STEP * abs(float(x0[i]))
-        e = jnp.zeros(4).at[i].set(h)
+        e = jnp.zeros(len(NAMES)).at[i].set(h)
         fd = (float(value(x0 + e)) - float(value(x0 - e))) / (2 * h)
         g = float(grad[i])
         print(f"{name}: AD {g:.8e} FD {fd:.8e} rel {abs(g - fd) / abs(fd):.1e}")

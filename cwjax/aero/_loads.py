@@ -90,8 +90,8 @@ def _check(coefficients, wind, admittance, formulation, method, air_density):
     check_range("wind_seen.u", wind.u, "m/s")
     coefficients.check_yaw(np.asarray(wind.yaw))
     if method != "none":
-        ur = float(jnp.hypot(wind.mean_speed, wind.train_speed))
-        yaw = float(jnp.arctan2(wind.mean_speed, wind.train_speed))
+        ur = float(wind.mean_relative_speed)
+        yaw = float(wind.mean_yaw)
         nbp = max(float(admittance.side(yaw)), float(admittance.lift(yaw)))
         n0 = nbp * ur / length
         dt = float(wind.dt)
@@ -108,15 +108,16 @@ def _station_loads(coefficients, wind, formulation, air_density):
     rho, area, ref = air_density, coefficients.area, coefficients.reference_length
     if formulation == "nonlinear":
         yaw = wind.yaw
-        q = 0.5 * rho * area * (wind.u**2 + wind.train_speed**2)
+        q = 0.5 * rho * area * wind.relative_speed_squared
         side = q * coefficients.side_coefficient(yaw)
         lift = q * coefficients.lift_coefficient(yaw)
         roll = -q * ref * coefficients.roll_coefficient(yaw)
         return side, lift, roll
-    u_mean, v = wind.mean_speed, wind.train_speed
-    ur = jnp.sqrt(u_mean**2 + v**2)
-    yaw = jnp.arctan2(u_mean, v)
-    fluct = wind.u - u_mean
+    ur = wind.mean_relative_speed
+    yaw = wind.mean_yaw
+    # the normal fluctuation (the paper's u′ at θ = 90°; the along-track part of an oblique
+    # wind's fluctuation is left out of this linear form: use "nonlinear" for it)
+    fluct = wind.normal - wind.mean_normal
     factor = 0.5 * ur**2 + ur * fluct  # ½ Ū_R² + Ū_R u′ (Eq. 3 per unit ρ A C)
     side = rho * area * coefficients.side_coefficient(yaw) * factor
     lift = rho * area * coefficients.lift_coefficient(yaw) * factor
@@ -169,8 +170,8 @@ def _unsteady_loads(coefficients, wind_seen, admittance, formulation, method, ai
         axis=-1,
     )
     if method != "none":
-        ur = jnp.sqrt(wind_seen.mean_speed**2 + wind_seen.train_speed**2)
-        yaw = jnp.arctan2(wind_seen.mean_speed, wind_seen.train_speed)
+        ur = wind_seen.mean_relative_speed
+        yaw = wind_seen.mean_yaw
         c_side = decay_rate(admittance.side(yaw), ur, length)
         c_lift = decay_rate(admittance.lift(yaw), ur, length)
         c = jnp.stack([c_side, c_lift, c_side, c_side])

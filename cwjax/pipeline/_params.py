@@ -15,6 +15,7 @@ paper study's for the same seed and mean wind.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -31,6 +32,8 @@ from ..vehicle import class365_like
 from ._layout import wind_key
 
 __all__ = ["RunParams", "key_leaf"]
+
+HALF_PI = math.pi / 2.0  # the paper's cross wind (cwjax.wind.WindSeen's default angle)
 
 
 def key_leaf(key) -> Float[Array, " 2"]:
@@ -57,6 +60,8 @@ class RunParams(eqx.Module):
     - `radius` R [m] of the full curve (≥ 10 m).
     - `vehicle` (`cwjax.vehicle.Vehicle`), `coefficients` (`cwjax.aero.AeroCoefficients`).
     - `key` (2,) float64: raw key data of the turbulence realisation (module docstring).
+    - `wind_angle` θ [rad] in [0, π]: the mean wind's angle to the track (π/2, the paper's
+      cross wind, by default; 0 = from straight ahead; `cwjax.wind.WindSeen`).
     """
 
     mean_wind: Float[Array, "*b"] = eqx.field(converter=_f)
@@ -67,6 +72,7 @@ class RunParams(eqx.Module):
     vehicle: Any
     coefficients: Any
     key: Float[Array, "*b 2"] = eqx.field(converter=_f)
+    wind_angle: Float[Array, "*b"] = eqx.field(converter=_f, default=HALF_PI)
 
     def __check_init__(self):
         leaves = (self.mean_wind, self.twist_slope, self.speed, self.cant_deficiency)
@@ -79,6 +85,8 @@ class RunParams(eqx.Module):
         )
         check_range("cant_deficiency", np.asarray(self.cant_deficiency), "m", low=-0.3, high=0.3)
         check_range("radius", np.asarray(self.radius), "m", low=10.0, high=1e7)
+        if is_concrete(self.wind_angle):
+            check_range("wind_angle", np.asarray(self.wind_angle), "rad", low=0.0, high=math.pi)
         if self.key.shape[-1:] != (2,):
             raise ValueError(
                 f"key has shape {self.key.shape}; allowed: (..., 2), the raw key data "
@@ -109,12 +117,14 @@ class RunParams(eqx.Module):
         cant_deficiency: float | None = None,
         vehicle=None,
         coefficients=None,
+        wind_angle: float = HALF_PI,
     ) -> RunParams:
         """The parameters of a paper-study run: case `A`/`B`/`C` of Table 1 (radius, speed,
         cant deficiency or excess unless given), mean wind U [m/s], twist 1:N of sign
         `twist_sign` (+1/−1), the turbulence of `seed` (`wind_key(seed, U)`, as in the paper
         study), `vehicle` (default `class365_like()`), `coefficients` (default
-        `class365_leading_car()`)."""
+        `class365_leading_car()`), the mean wind at `wind_angle` θ [rad] to the track (π/2,
+        the paper's cross wind)."""
         if case not in PAPER_CASES:
             raise ValueError(f"case = {case!r}; allowed: {', '.join(PAPER_CASES)}")
         check_range("twist_ratio", twist_ratio, "", low=10.0)
@@ -137,6 +147,7 @@ class RunParams(eqx.Module):
             vehicle=class365_like() if vehicle is None else vehicle,
             coefficients=class365_leading_car() if coefficients is None else coefficients,
             key=key_leaf(wind_key(int(seed), float(mean_wind))),
+            wind_angle=wind_angle,
         )
 
     @staticmethod

@@ -159,5 +159,6 @@ def aero_loads(spec: RunSpec, p: RunParams, field) -> AeroLoads:
         spec.nose_start,
         times=jnp.asarray(spec.load_times),
         stations=jnp.asarray(spec.stations),
+        wind_angle=p.wind_angle,
     )
     return unsteady_loads(p.coefficients, seen)

@@ -2,27 +2,44 @@
 
 from __future__ import annotations
 
+import math
+
 import equinox as eqx
 import jax.numpy as jnp
 import numpy as np
 
-from .._checks import check_finite, check_nonnegative, check_positive, is_concrete
+from .._checks import check_finite, check_nonnegative, check_positive, check_range, is_concrete
 from .._types import Array, Float
+
+HALF_PI = math.pi / 2.0
 
 
 class WindSeen(eqx.Module):
-    """Wind normal to the track as seen at stations along a moving train.
+    """The wind as seen at stations along a moving train.
 
-    See `docs/conventions.md` (Wind → aero). `relative_speed` and `yaw` are derived:
-    `U_R = sqrt(u² + V²)`, `β = atan2(u, V)` (docs/method.md §2; the paper's printed
-    `tan⁻¹(V/u)` is a typo).
+    See `docs/conventions.md` (Wind → aero). The wind blows along its mean direction at the
+    angle `θ = wind_angle` to the track (90° = normal to it, the paper's case; 0 = from
+    straight ahead, a headwind; 180° = from behind); `u` is its speed along that direction.
+    The train sees the normal component `u_n = u sin θ` and, along the track, the air
+    coming at it at `V + u cos θ`, so that (docs/method.md §2, generalised to any angle)
+    `U_R = sqrt(u_n² + (V + u cos θ)²)`, `β = atan2(u_n, V + u cos θ)`; at θ = 90° these are
+    the paper's `sqrt(u² + V²)` and `atan2(u, V)` (its printed `tan⁻¹(V/u)` is a typo).
+    `cos θ` is evaluated as `sin(π/2 − θ)`: with `sin θ` it is exactly 0 and 1 at θ = π/2
+    (the normal case is bit for bit the formula without an angle) and `sin θ` is exactly 0
+    at θ = 0 (no side force from a wind from straight ahead).
+
+    The field's spatial structure is that of the field given (for a `WindField`, the
+    coherence of points along the track for a cross wind): at other angles the separations
+    across and along the wind are not re-derived (docs/conventions.md, "Wind direction").
 
     **Fields**
     - `times` (n_t,) [s], uniform from 0.
     - `stations` (n_s,) [m], offsets from the car's front end (0 = nose, negative = rearward).
     - `distance` (n_t,) [m], track position of the front end.
-    - `u` (n_t, n_s) [m/s], wind normal to the track (mean + fluctuation), 0 where sheltered.
+    - `u` (n_t, n_s) [m/s], wind speed along its mean direction (mean + fluctuation), 0
+      where sheltered; normal to the track at θ = 90°.
     - `mean_speed` [m/s] scalar, the mean wind `U`; `train_speed` [m/s] scalar, `V`.
+    - `wind_angle` θ [rad] scalar in [0, π] (default π/2).
     """
 
     times: Float[Array, " n_t"] = eqx.field(converter=jnp.asarray)
@@ -31,16 +48,50 @@ class WindSeen(eqx.Module):
     u: Float[Array, "n_t n_s"] = eqx.field(converter=jnp.asarray)
     mean_speed: Float[Array, ""] = eqx.field(converter=jnp.asarray)
     train_speed: Float[Array, ""] = eqx.field(converter=jnp.asarray)
+    wind_angle: Float[Array, ""] = eqx.field(converter=jnp.asarray, default=HALF_PI)
+
+    def _components(self, u):
+        """(normal, along-track air speed towards the rear) of a wind speed `u` [m/s]."""
+        # cos θ as sin(π/2 − θ): exactly 0 at θ = π/2, as sin θ is exactly 1 there and 0 at 0
+        theta = self.wind_angle
+        return u * jnp.sin(theta), self.train_speed + u * jnp.sin(HALF_PI - theta)
+
+    @property
+    def normal(self) -> Float[Array, "n_t n_s"]:
+        """Wind normal to the track `u_n = u sin θ` [m/s] (`u` itself at θ = 90°)."""
+        return self._components(self.u)[0]
+
+    @property
+    def relative_speed_squared(self) -> Float[Array, "n_t n_s"]:
+        """`U_R² = u_n² + (V + u cos θ)²` [m²/s²] (the dynamic pressure's factor)."""
+        n, a = self._components(self.u)
+        return n**2 + a**2
 
     @property
     def relative_speed(self) -> Float[Array, "n_t n_s"]:
-        """`U_R = sqrt(u² + V²)` [m/s]."""
-        return jnp.sqrt(self.u**2 + self.train_speed**2)
+        """`U_R = sqrt(u_n² + (V + u cos θ)²)` [m/s]."""
+        return jnp.sqrt(self.relative_speed_squared)
 
     @property
     def yaw(self) -> Float[Array, "n_t n_s"]:
-        """Yaw angle `β = atan2(u, V)` [rad] (0 for no wind; falls as V rises)."""
-        return jnp.arctan2(self.u, self.train_speed)
+        """Yaw angle `β = atan2(u_n, V + u cos θ)` [rad] (0 for no wind; falls as V rises)."""
+        return jnp.arctan2(*self._components(self.u))
+
+    @property
+    def mean_normal(self) -> Float[Array, ""]:
+        """Normal component `U sin θ` [m/s] of the mean wind."""
+        return self._components(self.mean_speed)[0]
+
+    @property
+    def mean_relative_speed(self) -> Float[Array, ""]:
+        """`Ū_R` [m/s] of the mean wind `U` (the admittance's mean condition)."""
+        n, a = self._components(self.mean_speed)
+        return jnp.sqrt(n**2 + a**2)
+
+    @property
+    def mean_yaw(self) -> Float[Array, ""]:
+        """`β̄` [rad] of the mean wind `U`."""
+        return jnp.arctan2(*self._components(self.mean_speed))
 
     @property
     def dt(self) -> Float[Array, ""]:
@@ -55,6 +106,7 @@ def seen_by_train(
     *,
     times=None,
     stations=None,
+    wind_angle=HALF_PI,
 ) -> WindSeen:
     """Sample a wind along the path of a train running at constant speed.
 
@@ -68,12 +120,15 @@ def seen_by_train(
     - `times` (n_t,) [s], uniform from 0; default: the `times` of a `WindField` (required
       for deterministic winds).
     - `stations` (n_s,) [m] offsets from the nose (≤ 0 towards the tail); default `(0,)`.
+    - `wind_angle` θ [rad] in [0, π]: the mean wind's angle to the track (π/2, the paper's
+      cross wind, by default; `WindSeen` for the convention).
 
     **Returns** `WindSeen` (docs/conventions.md): `u` (n_t, n_s), `relative_speed`
     `sqrt(u² + V²)`, `yaw` `atan2(u, V)`.
     """
     check_nonnegative("train_speed", train_speed, "m/s")
     check_finite("start", start, "m")
+    check_range("wind_angle", wind_angle, "rad", low=0.0, high=math.pi)
     if times is None:
         times = getattr(wind, "times", None)
         if times is None:
@@ -106,4 +161,5 @@ def seen_by_train(
         u=u,
         mean_speed=jnp.asarray(wind.mean_speed, float),
         train_speed=jnp.asarray(train_speed, float),
+        wind_angle=jnp.asarray(wind_angle, float),
     )
