@@ -270,7 +270,8 @@ def monte_carlo(
     compiled call (default `default_width`); `memory_bytes` bound per device for the
     default width; `devices` local devices to shard each block over
     (`cwjax.studies._sharding`); `confidence` of the intervals (0.95); `vehicle`,
-    `coefficients` (the presets by default); `progress` gets one-line messages; `on_wind`
+    `coefficients` (the presets by default); `progress` gets one-line messages (and, if it
+    counts, the realisations done: `cwjax.studies._progress`); `on_wind`
     gets the result so far after every mean wind (so a caller can write it); `workers`
     processes to spread the blocks of `width` seeds of every wind over (1: all in this
     process; `cwjax.studies._pool`; only with `devices = 1`). A realisation's result

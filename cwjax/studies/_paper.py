@@ -239,8 +239,9 @@ def paper_study(
     **Arguments**: `options` (`paper_options()` by default); `vehicle` (default
     `cwjax.vehicle.class365_like()`); `coefficients` (default
     `cwjax.aero.class365_leading_car()`); `progress` callable receiving one-line status
-    messages; `on_seed` called with the accumulated `PaperResult` after every seed;
-    `workers` processes to spread the runs over (1: all in this process;
+    messages (one that also counts gets the runs done and a heartbeat during the solves:
+    `cwjax.studies._progress`); `on_seed` called with the accumulated `PaperResult` after
+    every seed; `workers` processes to spread the runs over (1: all in this process;
     `cwjax.studies._pool`). Every run is its own unit (one jitted `run_one`, longest runs
     first), so its result depends on nothing else — not on the other runs, the order or
     the number of workers (bit for bit, tested).

@@ -486,7 +486,8 @@ def sensitivity_study(
 
     **Arguments**: `problem` (`sensitivity_problem`); `mode` `"reverse"` | `"forward"`
     (see `Evaluator`); `relative_steps` {name: r}: FD step `h = r·|x|` (default 1e-6 each,
-    `default_relative_steps`); `progress` callable for one-line status messages; `workers`
+    `default_relative_steps`); `progress` callable for one-line status messages (if it
+    counts, also the evaluations done: `cwjax.studies._progress`); `workers`
     processes sharing the gradient evaluation and the 2k FD runs (1: all in this process,
     the gradient first; `cwjax.studies._pool`). Every evaluation is a pure function of `x`
     with the same compiled kernels, so the result does not depend on `workers` (bit for
