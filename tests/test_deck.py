@@ -248,7 +248,7 @@ BAD_VALUES = [
     ("wind", "seed", "-1", "wind.seed = -1; allowed: an integer [0, 2147483647]"),
     ("wind", "seed", '"0"', 'wind.seed = "0"; allowed: an integer [0, 2147483647]'),
     ("wind", "model", '"gust"',
-     'wind.model = "gust"; allowed: "turbulent" | "steady" | "sudden"'),
+     'wind.model = "gust"; allowed: "turbulent" | "steady" | "sudden" | "file"'),
     ("run", "speed_m_s", "200.0",
      "run.speed_m_s = 200.0 m/s; allowed: [1, 150] m/s, or leave it out"),
     ("run", "quick", "1", "run.quick = 1; allowed: true | false"),
@@ -523,3 +523,86 @@ def test_a_study_run_from_a_deck_keeps_a_copy_of_it(tmp_path, monkeypatch, capsy
     names = sorted(p.name for p in (tmp_path / "o").iterdir())
     assert names == ["cwc.csv", "cwc_details.csv", "cwc_settings.json", "deck.toml"]
     assert f"wrote {tmp_path / 'o' / 'deck.toml'}" in capsys.readouterr().out
+
+
+# -- measured wind: [wind] model = "file" (issue 14 item 2) ---------------------------
+
+
+def _measured_csv(path, duration=8.0, last=380.0, steady=False):
+    """A tiny measured field for the quick case A at 44.704 m/s (it needs 130 … 368.8 m,
+    7.8 s): 20 m/s plus a 3 s oscillation varying along the track, 20 m and 0.1 s apart."""
+    t = np.arange(0.0, duration + 1e-9, 0.1)
+    xs = np.arange(120.0, last + 1e-9, 20.0)
+    gust = 0.0 if steady else 2.0 * np.sin(2 * np.pi * t / 3.0)[None] * np.cos(xs / 50.0)[:, None]
+    u = 20.0 + gust * np.ones((xs.size, t.size))
+    lines = ["time_s," + ",".join(f"u_at_{x:.1f}_m" for x in xs)]
+    lines += [",".join([repr(float(tk))] + [repr(float(v)) for v in u[:, k]])
+              for k, tk in enumerate(t)]  # fmt: skip
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _file_deck(single_text, folder, name="wind.csv"):
+    text = _edit(_edit(single_text, "wind", "model", '"file"'), "wind", "file", f'"{name}"')
+    text = re.sub(r"^mean_wind_m_s = .*$", "", text, flags=re.M)  # U: the file's mean
+    deck = folder / "measured.toml"
+    deck.write_text(text)
+    return deck
+
+
+def test_a_missing_wind_file_is_named_by_its_key(single_text, tmp_path, capsys, no_compute):
+    from cwjax.deck import DeckError
+
+    deck = _file_deck(single_text, tmp_path, "nowhere.csv")
+    assert main(["run", str(deck)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"cwjax run: error: {deck}: [wind.file] wind.file = 'nowhere.csv': no ")
+    assert err.count("\n") == 1
+    text = _edit(single_text, "wind", "model", '"file"')
+    with pytest.raises(DeckError, match=r'model = "file" needs wind.file'):
+        parse_deck(text, "d.toml")
+    with pytest.raises(DeckError, match=r"wind.file = 'w.txt' has the suffix '.txt'"):
+        parse_deck(_edit(text, "wind", "file", '"w.txt"'), "d.toml")
+
+
+def test_a_wind_file_that_does_not_cover_the_run_is_refused(single_text, tmp_path, no_compute):
+    from cwjax.deck import single_inputs, single_run
+
+    deck_path = _file_deck(single_text, tmp_path)
+    for kwargs, message in (
+        ({"duration": 5.0}, r"the field lasts 5 s; the run needs 7.78\d* s \(348 m at 44.704"),
+        ({"last": 300.0}, r"the field ends at 300 m along the track; the run needs wind up to "
+                          r"368.78 m"),
+    ):  # fmt: skip
+        _measured_csv(tmp_path / "wind.csv", **kwargs)
+        with pytest.raises(ValueError, match="wind.file: " + message):
+            single_inputs(read_deck(deck_path))
+    with pytest.raises(ValueError, match='model = "file": a measured wind runs through'):
+        single_run(read_deck(deck_path))  # cw.run would synthesise a field instead
+
+
+def test_a_measured_csv_runs_through_the_pipelines_steps(single_text, tmp_path):
+    """The deck's run is `aero_loads` on the file's field then `run_on_loads`, bit for bit
+    (one compile, shared); a steady 20 m/s file gives the loads of the steady model."""
+    from cwjax.deck import run_single, single_inputs
+
+    csv_path = _measured_csv(tmp_path / "wind.csv")
+    deck = read_deck(_file_deck(single_text, tmp_path))
+    spec, params, field = single_inputs(deck)
+    assert float(params.mean_wind) == pytest.approx(20.0, abs=0.05)  # the file's mean
+    m = run_single(spec, params, field)
+    direct = cw.wind.field_from_csv(csv_path)
+    loads = cw.pipeline.aero_loads(spec, params, direct)
+    m2 = cw.pipeline.run_on_loads(spec, params, loads)
+    assert bool(m.ok) and bool(m2.ok)
+    for name in ("peak_unloading_ratio", "peak_flange_climb_ratio", "smooth_peak_unloading_ratio"):
+        assert float(getattr(m, name)) == float(getattr(m2, name)), name
+    assert 0.05 < float(m.peak_unloading_ratio) < 1.5
+    # a steady file is the steady model, load for load
+    _measured_csv(tmp_path / "wind.csv", steady=True)
+    _, p_file, flat = single_inputs(deck)
+    steady_spec = cw.RunSpec.paper("A", quick=True, wind="steady")
+    from_file = cw.pipeline.aero_loads(spec, p_file, flat)
+    from_model = cw.pipeline.aero_loads(steady_spec, p_file.replace(mean_wind=20.0), None)
+    for a, b in zip(jax.tree.leaves(from_file), jax.tree.leaves(from_model), strict=True):
+        np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=1e-12, atol=1e-9)

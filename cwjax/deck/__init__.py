@@ -10,6 +10,7 @@ from ._load import deck_schema as deck_schema
 from ._load import default_deck as default_deck
 from ._load import parse_deck as parse_deck
 from ._load import read_deck as read_deck
+from ._single import WIND_FILE_SUFFIXES as WIND_FILE_SUFFIXES
 from ._single import WIND_MODELS as WIND_MODELS
 from ._single import SingleDeck as SingleDeck
 from ._single import applied_cant as applied_cant
@@ -23,3 +24,7 @@ from ._template import deck_template as deck_template
 from ._vehicle import PRESETS as PRESETS
 from ._vehicle import build_vehicle as build_vehicle
 from ._vehicle import preset_values as preset_values
+from ._wind_file import check_coverage as check_coverage
+from ._wind_file import deck_field as deck_field
+from ._wind_file import run_single as run_single
+from ._wind_file import single_inputs as single_inputs

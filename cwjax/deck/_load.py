@@ -32,9 +32,13 @@ def _kinds() -> str:
     return " | ".join(f'"{k}"' for k in KINDS)
 
 
-def parse_deck(text: str, source: str = "deck", kind: str | None = None) -> DeckTable:
+def parse_deck(
+    text: str, source: str = "deck", kind: str | None = None, folder: str | None = None
+) -> DeckTable:
     """The validated deck of TOML `text` (`source` names it in messages); with `kind`,
-    a deck of another kind is refused. Raises `DeckError` (one line)."""
+    a deck of another kind is refused. Relative file paths in the deck (`wind.file`) are
+    taken in `folder`, by default the folder of `source` when that is a file, else the
+    current folder. Raises `DeckError` (one line)."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
@@ -49,8 +53,10 @@ def parse_deck(text: str, source: str = "deck", kind: str | None = None) -> Deck
     if kind is not None and found != kind:
         raise DeckError(f"{source} is a {found} deck; allowed: a {kind} deck (`cwjax init {kind}`)")
     model = KINDS[found]
+    if folder is None and Path(source).is_file():
+        folder = str(Path(source).resolve().parent)
     try:
-        return model.model_validate(data)
+        return model.model_validate(data, context={"folder": folder})
     except ValidationError as err:
         raise deck_error(err, model, source) from None
 

@@ -17,6 +17,7 @@ from ..io import write_csv, write_text
 from ..solve import failure_report
 from ..studies._outputs import history_columns
 from ._single import SingleDeck, applied_cant
+from ._wind_file import deck_field
 
 __all__ = ["METRIC_COLUMNS", "metrics_row", "history_rows", "write_single", "summary"]
 
@@ -54,6 +55,13 @@ METRIC_COLUMNS = (
 )
 
 
+def _mean_wind(deck: SingleDeck) -> float:
+    """The run's mean wind U [m/s]: the deck's, or for a measured wind the field's."""
+    if deck.wind.model == "file":
+        return float(deck_field(deck).mean_speed)
+    return deck.wind.mean_wind_m_s
+
+
 def metrics_row(deck: SingleDeck, m) -> dict:
     """The row of metrics.csv (`METRIC_COLUMNS`; Python scalars) for run metrics `m`."""
     speed, radius, deficiency, cant = applied_cant(deck)
@@ -63,7 +71,7 @@ def metrics_row(deck: SingleDeck, m) -> dict:
         "wind_model": deck.wind.model,
         "vehicle": deck.vehicle.preset,
         "quick": deck.run.quick,
-        "mean_wind_m_s": deck.wind.mean_wind_m_s,
+        "mean_wind_m_s": _mean_wind(deck),
         "seed": deck.wind.seed,
         "twist_ratio": deck.track.twist_ratio,
         "twist_sign": deck.track.twist_sign,
@@ -132,14 +140,20 @@ def summary(deck: SingleDeck, m, source: str, wall: float) -> str:
     """One paragraph: what ran (case, vehicle, speed, wind, twist, layout) and its peaks."""
     row = metrics_row(deck, m)
     layout = "the quick 320 m layout" if deck.run.quick else "the 2 km layout"
-    wind = {"turbulent": "turbulent", "steady": "steady", "sudden": "sudden (shelter exit)"}
+    wind = {
+        "turbulent": "turbulent",
+        "steady": "steady",
+        "sudden": "sudden (shelter exit)",
+        "file": f"measured ({Path(deck.wind.file or '').name})",
+    }
     sign = "+" if deck.track.twist_sign > 0 else "-"
     text = (
         f"cwjax run {source}: case {row['case']} (R = {row['radius_m']:g} m, applied cant "
         f"{row['applied_cant_mm']:.1f} mm, deficiency {row['cant_deficiency_mm']:.1f} mm), "
         f"{row['vehicle']} at {row['speed_m_s']:g} m/s ({row['speed_m_s'] / MPH:.1f} mph), "
-        f"{wind[row['wind_model']]} wind U = {row['mean_wind_m_s']:g} m/s (seed "
-        f"{row['seed']}), twist {sign}1:{row['twist_ratio']:g}, on {layout}. "
+        f"{wind[row['wind_model']]} wind U = {row['mean_wind_m_s']:g} m/s"
+        f"{'' if deck.wind.model == 'file' else ' (seed ' + str(row['seed']) + ')'}, "
+        f"twist {sign}1:{row['twist_ratio']:g}, on {layout}. "
         f"Peak ΔQ/Q {row['peak_unloading_ratio']:.3f} ({row['peak_unloading_wheel']} at "
         f"{row['peak_unloading_at_m']:.1f} m), full unloading (ΔQ/Q ≥ 1) over "
         f"{row['full_unloading_length_m']:.1f} m; peak Y/Q "

@@ -3,15 +3,20 @@ overrides, a paper track case, a wind, a speed — and `single_run`, the `RunSpe
 `RunParams` it stands for (`cwjax.RunSpec.paper`, `cwjax.RunParams.paper(...).replace(...)`,
 exactly the Python calls of docs/decks.md).
 
+A measured wind (`[wind] model = "file"`, a CSV of time series or a TurbSim `.bts` file)
+is checked here (the file exists, its suffix); reading it, checking that it covers the run
+and running it is `cwjax.deck._wind_file` (`single_inputs`, `run_single`).
+
 Not covered yet (issue 14, later items): tracks by design segments, measured track
-geometry or irregularity files, measured wind records, the Chinese-hat and 1-cos gusts.
+geometry or irregularity files, the Chinese-hat and 1-cos gusts.
 """
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Literal
 
-from pydantic import model_validator
+from pydantic import ValidationInfo, field_validator, model_validator
 
 from .._units import MM
 from ..pipeline import RunParams, RunSpec
@@ -20,15 +25,28 @@ from ._errors import key_paths
 from ._keys import DeckTable, key
 from ._vehicle import VehicleTable, build_vehicle
 
-__all__ = ["WIND_MODELS", "SingleDeck", "single_run", "applied_cant", "vehicle_message"]
+__all__ = [
+    "WIND_MODELS",
+    "WIND_FILE_SUFFIXES",
+    "SingleDeck",
+    "single_run",
+    "applied_cant",
+    "vehicle_message",
+]
 
 #: `[wind] model` → `(RunSpec.scenario, RunSpec.wind)`: a turbulent or steady wind faded
-#: in from the layout's onset, or the paper's sudden (turbulent) wind at a shelter exit.
+#: in from the layout's onset, or the paper's sudden (turbulent) wind at a shelter exit; a
+#: measured field (`file`) is faded in from the onset as the turbulent one is.
 WIND_MODELS = {
     "turbulent": ("constant", "turbulent"),
     "steady": ("constant", "steady"),
     "sudden": ("sudden", "turbulent"),
+    "file": ("constant", "turbulent"),
 }
+
+#: Measured wind files a deck reads (`[wind] file`): `cwjax.wind.field_from_csv`,
+#: `cwjax.io.read_bts`.
+WIND_FILE_SUFFIXES = (".csv", ".bts")
 
 
 class TrackTable(DeckTable):
@@ -72,13 +90,59 @@ class TrackTable(DeckTable):
 class WindTable(DeckTable):
     """[wind]: the cross wind (towards +y, the worst side for the case's curve)."""
 
-    model: Literal["turbulent", "steady", "sudden"] = key(
+    model: Literal["turbulent", "steady", "sudden", "file"] = key(
         "turbulent",
         "turbulent (Kaimal/Davenport field) | steady (constant mean wind) | sudden (turbulent "
-        "wind at a shelter exit, one twist fault as the car is fully out)",
+        "wind at a shelter exit, one twist fault as the car is fully out) | file (a measured "
+        "field from wind.file, faded in from the onset)",
     )
-    mean_wind_m_s: float = key(20.0, "mean cross wind U at 3 m", "m/s", ge=0.0, le=60.0)
+    mean_wind_m_s: float = key(
+        20.0,
+        "mean cross wind U at 3 m (model = file: left out, the file's mean; given, the U "
+        "the loads are linearised about)",
+        "m/s",
+        ge=0.0,
+        le=60.0,
+    )
     seed: int = key(0, "turbulence seed (the paper study's realisation)", ge=0, le=2**31 - 1)
+    file: str | None = key(
+        None,
+        'with model = "file": the measured wind, a CSV of time series at track positions '
+        '(time_s, u_at_<x>_m, ...) or a TurbSim .bts full field, e.g. "wind.csv"; a relative '
+        "path is relative to the deck's folder (docs/wind.md)",
+    )
+
+    @field_validator("file")
+    @classmethod
+    def _file_exists(cls, value, info: ValidationInfo):
+        if value is None:
+            return value
+        path = Path(value).expanduser()
+        folder = (info.context or {}).get("folder")
+        if not path.is_absolute() and folder is not None:
+            path = Path(folder) / path
+        if path.suffix.lower() not in WIND_FILE_SUFFIXES:
+            raise ValueError(
+                f"wind.file = {value!r} has the suffix {path.suffix!r}; allowed: "
+                + " | ".join(WIND_FILE_SUFFIXES)
+            )
+        if not path.is_file():
+            raise ValueError(
+                f"wind.file = {value!r}: no such file ({path.resolve()}); allowed: an "
+                "existing .csv or .bts file"
+            )
+        return str(path.resolve())
+
+    @model_validator(mode="after")
+    def _file_with_its_model(self):
+        if self.model == "file" and self.file is None:
+            raise ValueError('model = "file" needs wind.file (a .csv or .bts file)')
+        if self.model != "file" and self.file is not None:
+            raise ValueError(
+                f'wind.file is given but model = "{self.model}"; allowed: model = '
+                '"file" with wind.file, or no wind.file'
+            )
+        return self
 
 
 class RunTable(DeckTable):
@@ -154,7 +218,22 @@ def single_run(deck: SingleDeck) -> tuple[RunSpec, RunParams]:
     vehicle=, radius=, cant_deficiency=)`. A speed below the slowest paper case sizes the
     grids for that speed (`min_speed`). As in `RunParams`, a speed other than the case's
     keeps the case's cant deficiency D (the applied cant E follows), unless `cant_mm` fixes
-    E; a negative E is refused."""
+    E; a negative E is refused.
+
+    A measured wind (`model = "file"`) is refused here: `cw.run(spec, params)` would
+    synthesise a turbulent field instead of the file's; `cwjax.deck.single_inputs` and
+    `run_single` run it."""
+    if deck.wind.model == "file":
+        raise ValueError(
+            '[wind] model = "file": a measured wind runs through cwjax.deck.single_inputs and '
+            "run_single (the loads from the file's field), not cwjax.run"
+        )
+    return spec_and_params(deck)
+
+
+def spec_and_params(deck: SingleDeck) -> tuple[RunSpec, RunParams]:
+    """`single_run` without its refusal of a measured wind (the spec and params of any
+    wind model; for `file` the params' mean wind is the deck's `mean_wind_m_s`)."""
     try:
         vehicle = build_vehicle(deck.vehicle)
     except ValueError as err:

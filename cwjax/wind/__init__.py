@@ -23,6 +23,8 @@ from ._gusts import CosineGust as CosineGust
 from ._gusts import ShelterExit as ShelterExit
 from ._gusts import UniformWind as UniformWind
 from ._gusts import WithOnset as WithOnset
+from ._measured import field_from_anemometer as field_from_anemometer
+from ._measured import field_from_csv as field_from_csv
 from ._moving import WindSeen as WindSeen
 from ._moving import seen_by_train as seen_by_train
 from ._spectra import AbstractSpectrum as AbstractSpectrum
