@@ -61,7 +61,15 @@ def test_field_interpolation_and_seen_by_train_exact_for_linear_field():
     u = 20.0 + 0.05 * pos[:, None] + 0.3 * times[None, :]
     field = W.WindField(pos, times, u, 20.0)
     stations = np.array([0.0, -10.0])
-    seen = W.seen_by_train(field, 10.0, start=5.0, stations=stations)
+    # 5 s at 10 m/s from 5 m: the nose reaches 55 m, inside the 0–80 m field; the tail
+    # station starts at −5 m, outside it: refused unless the end point's wind is held
+    with pytest.raises(
+        ValueError, match=r"stations reach -5 … 55 m but the wind field covers 0 … 80 m"
+    ):
+        W.seen_by_train(field, 10.0, start=5.0, stations=stations)
+    with pytest.raises(ValueError, match=r"field covers 0 … 80 m"):  # through a wrapper too
+        W.seen_by_train(W.WithOnset(field, 10.0, 5.0), 10.0, start=5.0, stations=stations)
+    seen = W.seen_by_train(field, 10.0, start=5.0, stations=stations, beyond_field="hold")
     x = 5.0 + 10.0 * times[:, None] + stations[None, :]
     expect = 20.0 + 0.05 * np.clip(x, 0.0, 80.0) + 0.3 * times[:, None]
     np.testing.assert_allclose(seen.u, expect, atol=1e-12)
@@ -89,13 +97,15 @@ def test_turbulent_field_seen_by_train_at_points_matches_records():
     pos = np.arange(6) * 20.0
     field = W.simulate_field(jax.random.key(2), pos, 10.0, 0.1, 22.0, max_frequency=5.0)
     # a train at 200 m/s passes a point every 0.1 s: each sample sits on a grid node
-    seen = W.seen_by_train(field, 200.0)
+    # (the field's 10 s would carry the train 2 km past its 100 m: only the first 6 samples
+    # are on it, the rest hold the last point's wind)
+    seen = W.seen_by_train(field, 200.0, beyond_field="hold")
     idx = np.arange(6)
     np.testing.assert_allclose(seen.u[idx, 0], field.u[idx, idx], atol=1e-12)
     assert float(seen.mean_speed) == 22.0 and seen.u.shape == (101, 1)
     # differentiable in the train speed (finite differences)
     # (start 3.1 m keeps samples off the 20 m nodes, where linear interpolation has kinks)
-    f = lambda v: jnp.sum(W.seen_by_train(field, v, 3.1).u)  # noqa: E731
+    f = lambda v: jnp.sum(W.seen_by_train(field, v, 3.1, beyond_field="hold").u)  # noqa: E731
     g = float(jax.grad(f)(57.0))
     fd = (float(f(57.0 + 1e-4)) - float(f(57.0 - 1e-4))) / 2e-4
     assert g == pytest.approx(fd, rel=1e-6, abs=1e-8)

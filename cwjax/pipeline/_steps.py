@@ -160,5 +160,9 @@ def aero_loads(spec: RunSpec, p: RunParams, field) -> AeroLoads:
         times=jnp.asarray(spec.load_times),
         stations=jnp.asarray(spec.stations),
         wind_angle=p.wind_angle,
+        # the load grid is sized for the slowest run (`spec.min_speed`), so a faster run's
+        # grid outlasts it, and the field's last point (1980 m on the paper's 2 km layout)
+        # covers the last 20 m: both by design (docs/method.md §2)
+        beyond_field="hold",
     )
     return unsteady_loads(p.coefficients, seen)

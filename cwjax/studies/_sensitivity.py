@@ -176,7 +176,10 @@ class SensitivityProblem(eqx.Module):
         length = self.coefficients.car_length
         st = -jnp.linspace(0.0, 1.0, pt.stations) * length if pt.stations > 1 else jnp.zeros(1)
         load_times = jnp.arange(self.n_load_times, dtype=float) * pt.loads_dt
-        seen = seen_by_train(field, speed, self.nose_start, times=load_times, stations=st)
+        # the load grid outlasts the run (sized for the slowest speed): hold, as the pipeline
+        seen = seen_by_train(
+            field, speed, self.nose_start, times=load_times, stations=st, beyond_field="hold"
+        )
         loads = unsteady_loads(self.coefficients, seen)
         return vehicle, track, loads, speed
 

@@ -99,6 +99,23 @@ class WindSeen(eqx.Module):
         return self.times[1] - self.times[0]
 
 
+def field_extent(wind):
+    """`(first, last)` track positions [m] of the `WindField` points behind `wind` (itself
+    or inside `WithOnset`/`ShelterExit`-style wrappers with a `wind` field), or `None`
+    for a wind defined everywhere (steady winds, gusts) or traced positions."""
+    while True:
+        positions = getattr(wind, "positions", None)
+        if positions is not None:
+            if not is_concrete(positions):
+                return None
+            p = np.asarray(positions, float)
+            return float(p[0]), float(p[-1])
+        inner = getattr(wind, "wind", None)
+        if inner is None or inner is wind:
+            return None
+        wind = inner
+
+
 def seen_by_train(
     wind,
     train_speed,
@@ -107,6 +124,7 @@ def seen_by_train(
     times=None,
     stations=None,
     wind_angle=HALF_PI,
+    beyond_field: str = "error",
 ) -> WindSeen:
     """Sample a wind along the path of a train running at constant speed.
 
@@ -122,6 +140,10 @@ def seen_by_train(
     - `stations` (n_s,) [m] offsets from the nose (≤ 0 towards the tail); default `(0,)`.
     - `wind_angle` θ [rad] in [0, π]: the mean wind's angle to the track (π/2, the paper's
       cross wind, by default; `WindSeen` for the convention).
+    - `beyond_field`: what a station beyond the points of a `WindField` (or of a field
+      inside `WithOnset`/`ShelterExit`) sees: `"error"` (default) refuses the call, naming
+      the distance reached and the field's extent; `"hold"` takes the end point's wind (the
+      field's own rule), for a caller whose time grid runs on past the run on purpose.
 
     **Returns** `WindSeen` (docs/conventions.md): `u` (n_t, n_s), `relative_speed`
     `sqrt(u² + V²)`, `yaw` `atan2(u, V)`.
@@ -152,7 +174,21 @@ def seen_by_train(
     if stations.ndim != 1:
         raise ValueError(f"stations must be 1-D [m]; got shape {stations.shape}")
     check_finite("stations", stations, "m")
+    if beyond_field not in ("error", "hold"):
+        raise ValueError(f"beyond_field = {beyond_field!r}; allowed: 'error', 'hold'")
     distance = start + train_speed * times
+    extent = field_extent(wind)
+    if beyond_field == "error" and extent is not None and is_concrete((distance, stations)):
+        lo, hi = extent
+        first = float(np.min(np.asarray(distance))) + float(np.min(np.asarray(stations)))
+        last = float(np.max(np.asarray(distance))) + float(np.max(np.asarray(stations)))
+        tol = 1e-9 * max(1.0, abs(hi))
+        if first < lo - tol or last > hi + tol:
+            raise ValueError(
+                f"the train's stations reach {first:g} … {last:g} m but the wind field covers "
+                f"{lo:g} … {hi:g} m; allowed: a run inside the field (fewer or shorter times, a "
+                "longer field), or beyond_field='hold' to hold the end points' wind"
+            )
     u = wind.velocity(distance[:, None] + stations[None, :], times[:, None])
     return WindSeen(
         times=times,
