@@ -68,7 +68,7 @@ def test_field_interpolation_and_seen_by_train_exact_for_linear_field():
     ):
         W.seen_by_train(field, 10.0, start=5.0, stations=stations)
     with pytest.raises(ValueError, match=r"field covers 0 … 80 m"):  # through a wrapper too
-        W.seen_by_train(W.WithOnset(field, 10.0, 5.0), 10.0, start=5.0, stations=stations)
+        W.seen_by_train(W.WithOnset(field, 10.0, 5.0), 10.0, 5.0, times=times, stations=stations)
     seen = W.seen_by_train(field, 10.0, start=5.0, stations=stations, beyond_field="hold")
     x = 5.0 + 10.0 * times[:, None] + stations[None, :]
     expect = 20.0 + 0.05 * np.clip(x, 0.0, 80.0) + 0.3 * times[:, None]
