@@ -606,3 +606,30 @@ def test_a_measured_csv_runs_through_the_pipelines_steps(single_text, tmp_path):
     from_model = cw.pipeline.aero_loads(steady_spec, p_file.replace(mean_wind=20.0), None)
     for a, b in zip(jax.tree.leaves(from_file), jax.tree.leaves(from_model), strict=True):
         np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=1e-12, atol=1e-9)
+
+
+def test_a_bts_wind_file_and_an_explicit_mean_wind_reach_the_run(single_text, tmp_path):
+    """`file = "wind.bts"` reads the TurbSim file (the CSV's field within the int16 step);
+    a `mean_wind_m_s` given in the deck is the U of the loads; the CSV reader's own errors
+    come out under `wind.file`. (Nothing is solved here.)"""
+    from cwjax.deck import single_inputs
+    from cwjax.io import bts_quantisation, write_bts
+
+    csv_field = cw.wind.field_from_csv(_measured_csv(tmp_path / "wind.csv"))
+    write_bts(tmp_path / "wind.bts", csv_field)
+    deck = read_deck(_file_deck(single_text, tmp_path, "wind.bts"))
+    _, params, field = single_inputs(deck)
+    np.testing.assert_array_equal(field.positions, csv_field.positions)
+    np.testing.assert_array_equal(field.times, csv_field.times)
+    gap = np.abs(np.asarray(field.u) - np.asarray(csv_field.u)).max()
+    assert gap <= bts_quantisation(csv_field)["u"] * (1 + 1e-9)
+    assert float(params.mean_wind) == pytest.approx(float(csv_field.mean_speed), rel=1e-6)
+    given = _edit(
+        _file_deck(single_text, tmp_path).read_text(), "wind", "seed", "0\nmean_wind_m_s = 15.0"
+    )
+    (tmp_path / "given.toml").write_text(given)
+    _, params, field = single_inputs(read_deck(tmp_path / "given.toml"))
+    assert float(params.mean_wind) == 15.0 == float(field.mean_speed)
+    (tmp_path / "wind.csv").write_text("time_s,u_at_0_m\n0,20\n0.1,nan\n")
+    with pytest.raises(ValueError, match=r"^wind.file = '.*wind.csv': .*u_at_0_m at line 3"):
+        single_inputs(read_deck(tmp_path / "given.toml"))

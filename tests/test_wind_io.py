@@ -180,7 +180,7 @@ def test_field_from_csv_names_the_bad_column_or_line(tmp_path, header, rows, mes
 def test_anemometer_record_is_the_same_at_every_position():
     t = 10.0 + 0.05 * np.arange(200)
     u = 20.0 + np.sin(t)
-    field = field_from_anemometer(t, u, [0.0, 50.0, 400.0])
+    field = field_from_anemometer(t, u, [-50.0, 50.0, 500.0])
     np.testing.assert_allclose(field.times, 0.05 * np.arange(200), atol=1e-12)
     for row in np.asarray(field.u):
         np.testing.assert_array_equal(row, u)
