@@ -502,8 +502,14 @@ def test_figure_saver_draws_nothing_with_no_figures(tmp_path):
         ),
         (["wind", "--points", "0"], "--points = 0; allowed: an integer ≥ 1"),
         (["wind", "--dt-s", "0.1"], "--dt-s = 0.1 s is too coarse for --max-frequency-hz = 10"),
-        (["contact", "--gauge-mm", "1000"], "--gauge-mm = 1000 mm; allowed: (1000, 2000] mm"),
-        (["contact", "--gauge-mm", "2.0"], "--gauge-mm = 2 mm; allowed: (1000, 2000] mm"),
+        (["contact", "--gauge-mm", "999"], "--gauge-mm = 999 mm; allowed: [1000, 2000] mm"),
+        (["contact", "--gauge-mm", "2.0"], "--gauge-mm = 2 mm; allowed: [1000, 2000] mm"),
+        # metre gauge is in the range; with the standard-gauge back-to-back it is refused
+        # for that, not for the range
+        (
+            ["contact", "--gauge-mm", "1000"],
+            "--gauge-mm = 1000 mm; allowed: more than --back-to-back-mm = 1360 mm",
+        ),
         (["contact", "--radius-mm", "0.46"], "--radius-mm = 0.46 mm; allowed: (200, 800] mm"),
         (
             ["contact", "--gauge-mm", "1350"],

@@ -13,12 +13,13 @@ from ._common import (
     figure_saver,
 )
 
-#: Allowed ranges of the placement flags [mm], those of `cwjax.contact.contact_table` (open
-#: at the low end) stated in the unit of the flag.
+#: Allowed ranges of the placement flags [mm], those of `cwjax.contact.contact_table` stated
+#: in the unit of the flag: (low, high, low end included) — the gauge's is closed (metre
+#: gauge, 1000 mm, is in it), the others open at the low end.
 PLACEMENT_RANGES_MM = {
-    "--gauge-mm": (1000.0, 2000.0),
-    "--back-to-back-mm": (900.0, 1900.0),
-    "--radius-mm": (200.0, 800.0),
+    "--gauge-mm": (1000.0, 2000.0, True),
+    "--back-to-back-mm": (900.0, 1900.0, False),
+    "--radius-mm": (200.0, 800.0, False),
 }
 
 
@@ -74,10 +75,11 @@ def run(args: argparse.Namespace) -> int:
         v = getattr(args, name)
         if not 0 < v <= 1.0:
             raise ValueError(f"--{name.replace('_', '-')} = {v:g} mm; allowed: (0, 1] mm")
-    for flag, (lo, hi) in PLACEMENT_RANGES_MM.items():
+    for flag, (lo, hi, closed) in PLACEMENT_RANGES_MM.items():
         v = getattr(args, flag[2:].replace("-", "_"))
-        if not lo < v <= hi:
-            raise ValueError(f"{flag} = {v:g} mm; allowed: ({lo:g}, {hi:g}] mm")
+        if not ((lo <= v) if closed else (lo < v)) or not v <= hi:
+            bracket = "[" if closed else "("
+            raise ValueError(f"{flag} = {v:g} mm; allowed: {bracket}{lo:g}, {hi:g}] mm")
     if args.gauge_mm <= args.back_to_back_mm:
         raise ValueError(
             f"--gauge-mm = {args.gauge_mm:g} mm; allowed: more than --back-to-back-mm = "

@@ -362,14 +362,15 @@ def placed_setup(
     `elastic_contact_table`): `ValueError` naming the parameter for out-of-range placement
     [m], non-positive `point_spacing` [m] / `min_curvature_b` [1/m], swapped profile kinds
     or `gauge ≤ back_to_back`; then the smoothed profiles placed as `_Setup`."""
-    for name, val, lo, hi in (
-        ("gauge", gauge, 1.0, 2.0),
-        ("back_to_back", back_to_back, 0.9, 1.9),
-        ("nominal_radius", nominal_radius, 0.2, 0.8),
-        ("flange_back", flange_back, 0.0, 0.2),
-        ("gauge_depth", gauge_depth, 0.0, 0.04),
+    # (the gauge's range is closed, so that metre gauge, 1.000 m, is in it)
+    for name, val, lo, hi, closed in (
+        ("gauge", gauge, 1.0, 2.0, True),
+        ("back_to_back", back_to_back, 0.9, 1.9, False),
+        ("nominal_radius", nominal_radius, 0.2, 0.8, False),
+        ("flange_back", flange_back, 0.0, 0.2, False),
+        ("gauge_depth", gauge_depth, 0.0, 0.04, False),
     ):
-        check_range(name, val, "m", low=lo, high=hi, low_inclusive=False)
+        check_range(name, val, "m", low=lo, high=hi, low_inclusive=closed)
     check_positive("point_spacing", point_spacing, "m")
     check_positive("min_curvature_b", min_curvature_b, "1/m")
     if wheel.kind != "wheel" or rail.kind != "rail":
