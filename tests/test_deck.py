@@ -587,10 +587,15 @@ def test_a_measured_csv_runs_through_the_pipelines_steps(single_text, tmp_path):
     from cwjax.deck import run_single, single_inputs
 
     csv_path = _measured_csv(tmp_path / "wind.csv")
-    deck = read_deck(_file_deck(single_text, tmp_path))
+    deck_path = _file_deck(single_text, tmp_path)
+    deck = read_deck(deck_path)
     spec, params, field = single_inputs(deck)
     assert float(params.mean_wind) == pytest.approx(20.0, abs=0.05)  # the file's mean
     m = run_single(spec, params, field)
+    # `cwjax run` takes the same path (the same compiled program): the same peak
+    assert main(["run", str(deck_path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    doc = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    assert doc["metrics"]["peak_unloading_ratio"] == float(m.peak_unloading_ratio)
     direct = cw.wind.field_from_csv(csv_path)
     loads = cw.pipeline.aero_loads(spec, params, direct)
     m2 = cw.pipeline.run_on_loads(spec, params, loads)

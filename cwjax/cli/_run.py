@@ -54,19 +54,20 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_single(deck, text: str, source: str, out: str, progress) -> int:
-    from ..deck import DeckError, single_run
+    from ..deck import DeckError, run_single, single_inputs
     from ..deck._results import summary, write_single
-    from ..pipeline import run as run_pipeline
 
     try:
-        spec, params = single_run(deck)  # every check, before anything compiles
+        # every check (a measured wind file read and its coverage of the run included),
+        # before anything compiles
+        spec, params, field = single_inputs(deck)
     except ValueError as err:
         raise DeckError(f"{source}: {err}") from None
     stage = OutputFolder(out)
     t0 = time.perf_counter()
     with stage:
         progress(f"{source}: one run (compiled on first use, then cached)")
-        metrics = run_pipeline(spec, params)
+        metrics = run_single(spec, params, field)
         paths = stage.commit(write_single(stage.dir, deck, text, metrics))
     print(summary(deck, metrics, source, time.perf_counter() - t0))
     for p in paths:
