@@ -36,7 +36,7 @@ def register(subparsers) -> None:
     p.add_argument(
         "--quick",
         action="store_true",
-        help="reduced run for a fast look: 370 m track (the full layout's 100 m transition, "
+        help="reduced run for a fast look: 320 m track (the full layout's 100 m transition, "
         "wind ramp and twist shape, shorter tangent and curve), cases A and C, U = 0 and "
         "22 m/s, twist 1:126, sudden wind at 22 m/s",
     )

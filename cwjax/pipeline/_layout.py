@@ -90,26 +90,29 @@ class PaperLayout(eqx.Module):
 
     @classmethod
     def quick(cls) -> PaperLayout:
-        """A shorter layout for a fast look and the tests (`cwjax paper --quick`): 370 m.
+        """A shorter layout for a fast look and the tests (`cwjax paper --quick`): 320 m.
 
         What sets the peaks is kept from the full layout — the 100 m transition (so the
         same cant and curvature rates: 1.56 mm/m, 69.6 mm/s for case A at 100 mph), the
         50 m wind onset ramp and the twist shape (3 m ramp, 1 m dwell, 30 m return) — and
         only the tangent and the stretches of full curve are shorter: 30 m tangent,
-        transition 30–130 m, wind faded in over 130–180 m, `+1:N` twist at 250 m, `−1:N`
-        twist at 310 m (the trailing wheelset is out of the first twist's return before the
-        leading one meets the second), 60 m to the end. Coarser load step (0.025 s) and 11
-        stations for the shelter exit. With the old 40 m transition (174 mm/s) the case-A
-        peak at U = 0 sat in the transition; here it sits at a twist, as in the full study
+        transition 30–130 m, the wind faded in over 80–130 m (in the transition's second
+        half, so that it is full where the curve is), `+1:N` twist at 200 m (30 m of
+        settled running between the onset and the twist, each side of 30 m margins:
+        `cwjax.studies._report._quiet_level`), `−1:N` twist at 260 m (the trailing
+        wheelset is out of the first twist's return before the leading one meets the
+        second), 60 m to the end. Coarser load step (0.025 s) and 11 stations for the
+        shelter exit. With the old 40 m transition (174 mm/s) the case-A peak at U = 0 sat
+        in the transition; here it sits at a twist, as in the full study
         (tests/test_paper.py::test_quick_peak_sits_at_a_twist).
         """
         return cls(
-            length=370.0,
+            length=320.0,
             lead_in=30.0,
-            onset=130.0,
-            twist_positive_at=250.0,
-            twist_negative_at=310.0,
-            sudden_twist_at=250.0,
+            onset=80.0,
+            twist_positive_at=200.0,
+            twist_negative_at=260.0,
+            sudden_twist_at=200.0,
             loads_dt=0.025,
             sudden_stations=11,
         )
