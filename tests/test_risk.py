@@ -1,6 +1,7 @@
 """Monte Carlo overturning risk (issue 7 §1): statistics against SciPy and designed data,
 the per-seed wind against the paper study's, per-seed reproducibility whatever the block
-split, and `cwjax risk` end to end on a 160 m section (one compile for the whole file)."""
+split, and `cwjax risk` end to end on the 280 m quick section (one compile for the whole
+file)."""
 
 from __future__ import annotations
 
