@@ -289,3 +289,23 @@ def test_seed_results_do_not_depend_on_the_block_split(cli_run, problem):
     ):
         got = np.asarray(getattr(again, field))
         np.testing.assert_array_equal(got, stored[name][[1, 2]])
+
+
+def test_quick_layout_keeps_what_sets_the_peaks():
+    """`risk --quick` (issue 14 §6): the paper layout's transition (so its cant rate), wind
+    onset ramp, twist shape and window on a shorter section; the trailing wheelset is out
+    of the first twist's return before the leading one meets the second, and out of the
+    second's before the run ends."""
+    from cwjax.pipeline import PaperLayout
+
+    quick, full = quick_risk_layout(), PaperLayout()
+    for name in ("transition", "onset_length", "twist_length", "twist_dwell", "twist_recovery",
+                 "twist_blend", "window"):  # fmt: skip
+        assert getattr(quick, name) == getattr(full, name), name
+    timing = run_timing(quick, cw.vehicle.class365_like(), cw.aero.class365_leading_car(),
+                        [SPEC.scenario(WIND)])  # fmt: skip
+    span = 2.0 * timing.leading_offset  # leading to trailing wheelset [m]
+    shape = quick.twist_length + quick.twist_dwell + quick.twist_recovery
+    assert quick.twist_positive_at + shape + span < quick.twist_negative_at
+    assert quick.twist_negative_at + shape + quick.window / 2 < timing.end - timing.leading_offset
+    assert quick.length < 0.2 * full.length
