@@ -63,8 +63,9 @@ markdown_extensions:
 plugins:
   - search
   - mkdocs-jupyter:
-      # render the notebooks as stored; the tests execute them (tests/test_*_notebook.py)
-      execute: false
+      # as stored (stripped; the tests execute them, tests/test_*_notebook.py), or executed
+      # into the site with CWJAX_DOCS_EXECUTE=true (a few minutes: they run quick studies)
+      execute: !ENV [CWJAX_DOCS_EXECUTE, false]
       include: ["notebooks/*.ipynb"]
       include_source: true
       # conversion without execution takes about a second: no cache folder in the repo
