@@ -638,3 +638,76 @@ def test_a_bts_wind_file_and_an_explicit_mean_wind_reach_the_run(single_text, tm
     (tmp_path / "wind.csv").write_text("time_s,u_at_0_m\n0,20\n0.1,nan\n")
     with pytest.raises(ValueError, match=r"^wind.file = '.*wind.csv': .*u_at_0_m at line 3"):
         single_inputs(read_deck(tmp_path / "given.toml"))
+
+
+# -- measured track irregularities: [track.irregularities] (issue 14 item 2) ---------------
+
+
+def _recording_csv(path, amplitude_mm, last=400.0):
+    """A recording car's CSV: distance in m, cross level and lateral alignment in mm (a
+    20 m wave of `amplitude_mm`), every 0.25 m from 0 to `last`."""
+    d = np.arange(0.0, last + 1e-9, 0.25)
+    xl = amplitude_mm * np.sin(2 * np.pi * d / 20.0)
+    lines = ["distance_m,XLEVEL,ALIGN"] + [
+        f"{a!r},{b!r},{0.5 * b!r}" for a, b in zip(d.tolist(), xl.tolist(), strict=True)
+    ]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _track_deck(single_text, folder, name="rec.csv"):
+    text = _edit(single_text, "wind", "model", '"steady"')
+    for k, v in (("file", f'"{name}"'), ("cross_level", '"XLEVEL"'), ("lateral", '"ALIGN"')):
+        text = _edit(text, "track.irregularities", k, v)
+    deck = folder / "track.toml"
+    deck.write_text(text)
+    return deck
+
+
+def test_bad_irregularity_files_are_refused_before_compiling(single_text, tmp_path, no_compute):
+    from cwjax.deck import DeckError, deck_irregularities, single_inputs
+
+    deck = _track_deck(single_text, tmp_path)
+    with pytest.raises(DeckError, match=r"track.irregularities.file = 'rec.csv': no such file"):
+        read_deck(deck)
+    _recording_csv(tmp_path / "rec.csv", 10.0, last=100.0)  # the quick run needs ~300 m
+    d = read_deck(deck)
+    spec, _, _ = single_inputs(d)
+    with pytest.raises(ValueError, match=r"track.irregularities.file: the record covers 0 … 100 m"):
+        deck_irregularities(d, spec)
+    assert main(["run", str(deck), "--out", str(tmp_path / "o")]) == 2  # one line, no run
+    no_channel = re.sub(r'^(cross_level|lateral) = ".*"$', "", deck.read_text(), flags=re.M)
+    (tmp_path / "x.toml").write_text(no_channel)
+    with pytest.raises(DeckError, match="no channel column"):
+        read_deck(tmp_path / "x.toml")
+
+
+def test_measured_irregularities_reach_the_run(single_text, tmp_path):
+    """`cwjax run` with `[track.irregularities]` runs the case's track plus the record:
+    the same peak as the Python call with `read_irregularities_csv` (one compiled program
+    for the three runs here), and a 10 mm cross-level wave raises ΔQ/Q above the same
+    run on a zero record."""
+    from cwjax.deck import deck_irregularities, run_single, single_inputs
+
+    deck = _track_deck(single_text, tmp_path)
+    peaks = {}
+    for amp in (0.0, 10.0):
+        _recording_csv(tmp_path / "rec.csv", amp)
+        d = read_deck(deck)
+        spec, params, field = single_inputs(d)
+        irr = deck_irregularities(d, spec)
+        peaks[amp] = float(run_single(spec, params, field, irr).peak_unloading_ratio)
+    direct = cw.track.read_irregularities_csv(
+        tmp_path / "rec.csv",
+        {"cross_level": "XLEVEL", "lateral": "ALIGN"},
+        distance="distance_m",
+        units={"XLEVEL": "mm", "ALIGN": "mm"},
+    )
+    assert float(np.max(np.abs(np.asarray(direct.values[:, 2])))) == pytest.approx(0.010, rel=1e-3)
+    loads = cw.pipeline.aero_loads(spec, params, None)
+    m = cw.pipeline.run_on_loads(spec, params, loads, direct)
+    assert float(m.peak_unloading_ratio) == peaks[10.0]
+    assert main(["run", str(deck), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    doc = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    assert doc["metrics"]["peak_unloading_ratio"] == peaks[10.0]
+    assert peaks[10.0] > peaks[0.0] + 0.02

@@ -54,20 +54,21 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_single(deck, text: str, source: str, out: str, progress) -> int:
-    from ..deck import DeckError, run_single, single_inputs
+    from ..deck import DeckError, deck_irregularities, run_single, single_inputs
     from ..deck._results import summary, write_single
 
     try:
-        # every check (a measured wind file read and its coverage of the run included),
-        # before anything compiles
+        # every check (measured wind and track files read and their coverage of the run
+        # included), before anything compiles
         spec, params, field = single_inputs(deck)
+        irregularities = deck_irregularities(deck, spec)
     except ValueError as err:
         raise DeckError(f"{source}: {err}") from None
     stage = OutputFolder(out)
     t0 = time.perf_counter()
     with stage:
         progress(f"{source}: one run (compiled on first use, then cached)")
-        metrics = run_single(spec, params, field)
+        metrics = run_single(spec, params, field, irregularities)
         paths = stage.commit(write_single(stage.dir, deck, text, metrics))
     print(summary(deck, metrics, source, time.perf_counter() - t0))
     for p in paths:

@@ -21,6 +21,7 @@ from ._studies import RiskDeck as RiskDeck
 from ._studies import SensitivityDeck as SensitivityDeck
 from ._studies import deck_options as deck_options
 from ._template import deck_template as deck_template
+from ._track_file import deck_irregularities as deck_irregularities
 from ._vehicle import PRESETS as PRESETS
 from ._vehicle import build_vehicle as build_vehicle
 from ._vehicle import preset_values as preset_values

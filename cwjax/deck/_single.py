@@ -7,8 +7,9 @@ A measured wind (`[wind] model = "file"`, a CSV of time series or a TurbSim `.bt
 is checked here (the file exists, its suffix); reading it, checking that it covers the run
 and running it is `cwjax.deck._wind_file` (`single_inputs`, `run_single`).
 
-Not covered yet (issue 14, later items): tracks by design segments, measured track
-geometry or irregularity files, the Chinese-hat and 1-cos gusts.
+Measured irregularities come from `[track.irregularities]` (`cwjax.deck.deck_irregularities`).
+Not covered yet (issue 14, later items): tracks by design segments, a measured curvature/cant
+geometry file, the Chinese-hat and 1-cos gusts.
 """
 
 from __future__ import annotations
@@ -49,6 +50,65 @@ WIND_MODELS = {
 WIND_FILE_SUFFIXES = (".csv", ".bts")
 
 
+def _existing_file(value, info: ValidationInfo, name: str, suffixes) -> str | None:
+    """`value` (a path, relative to the deck's folder) resolved, or a `ValueError` naming
+    the key `name` for a wrong suffix or a missing file."""
+    if value is None:
+        return value
+    path = Path(value).expanduser()
+    folder = (info.context or {}).get("folder")
+    if not path.is_absolute() and folder is not None:
+        path = Path(folder) / path
+    if path.suffix.lower() not in suffixes:
+        raise ValueError(
+            f"{name} = {value!r} has the suffix {path.suffix!r}; allowed: " + " | ".join(suffixes)
+        )
+    if not path.is_file():
+        raise ValueError(
+            f"{name} = {value!r}: no such file ({path.resolve()}); allowed: an existing "
+            + " or ".join(suffixes)
+            + " file"
+        )
+    return str(path.resolve())
+
+
+class IrregularityFileTable(DeckTable):
+    """[track.irregularities]: measured irregularities from a recording car's CSV
+    (`cwjax.track.read_irregularities_csv`), added to the case's design track."""
+
+    file: str | None = key(
+        None,
+        "CSV with a header row: a distance column and one column per channel; a relative "
+        "path is relative to the deck's folder (left out: no irregularities)",
+        example="irregularities.csv",
+    )
+    distance_column: str = key("distance_m", "name of the distance column (in metres)")
+    unit: Literal["m", "mm"] = key("mm", "unit of the channel columns")
+    lateral: str | None = key(None, "column of the lateral alignment", example="lateral_mm")
+    vertical: str | None = key(None, "column of the vertical level", example="vertical_mm")
+    cross_level: str | None = key(None, "column of the cross level", example="cross_level_mm")
+    gauge: str | None = key(None, "column of the gauge widening", example="gauge_mm")
+
+    @field_validator("file")
+    @classmethod
+    def _file_exists(cls, value, info: ValidationInfo):
+        return _existing_file(value, info, "track.irregularities.file", (".csv",))
+
+    @model_validator(mode="after")
+    def _some_channel(self):
+        if self.file is not None and not self.columns():
+            raise ValueError(
+                "track.irregularities.file is given but no channel column; allowed: one or "
+                "more of lateral, vertical, cross_level, gauge (column names)"
+            )
+        return self
+
+    def columns(self) -> dict[str, str]:
+        """cwjax channel → CSV column, for the channels given."""
+        names = ("lateral", "vertical", "cross_level", "gauge")
+        return {c: getattr(self, c) for c in names if getattr(self, c) is not None}
+
+
 class TrackTable(DeckTable):
     """[track]: a case of the paper's Table 1 (curve, cant) with its two twist faults."""
 
@@ -78,6 +138,10 @@ class TrackTable(DeckTable):
         ge=0.0,
         le=250.0,
         example=100.0,
+    )
+
+    irregularities: IrregularityFileTable = key(
+        IrregularityFileTable(), "measured irregularities (a recording car's CSV)"
     )
 
     @model_validator(mode="after")
@@ -115,23 +179,7 @@ class WindTable(DeckTable):
     @field_validator("file")
     @classmethod
     def _file_exists(cls, value, info: ValidationInfo):
-        if value is None:
-            return value
-        path = Path(value).expanduser()
-        folder = (info.context or {}).get("folder")
-        if not path.is_absolute() and folder is not None:
-            path = Path(folder) / path
-        if path.suffix.lower() not in WIND_FILE_SUFFIXES:
-            raise ValueError(
-                f"wind.file = {value!r} has the suffix {path.suffix!r}; allowed: "
-                + " | ".join(WIND_FILE_SUFFIXES)
-            )
-        if not path.is_file():
-            raise ValueError(
-                f"wind.file = {value!r}: no such file ({path.resolve()}); allowed: an "
-                "existing .csv or .bts file"
-            )
-        return str(path.resolve())
+        return _existing_file(value, info, "wind.file", WIND_FILE_SUFFIXES)
 
     @model_validator(mode="after")
     def _file_with_its_model(self):

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..io import read_bts
 from ..metrics import RunMetrics
-from ..pipeline import RunParams, RunSpec, aero_loads, run, run_on_loads
+from ..pipeline import RunParams, RunSpec, aero_loads, run, run_on_loads, wind_field
 from ..wind import WindField, field_from_csv
 from ._single import SingleDeck, spec_and_params
 
@@ -86,9 +86,15 @@ def single_inputs(deck: SingleDeck) -> tuple[RunSpec, RunParams, WindField | Non
     return spec, params.replace(mean_wind=float(field.mean_speed)), field
 
 
-def run_single(spec: RunSpec, params: RunParams, field: WindField | None = None) -> RunMetrics:
+def run_single(
+    spec: RunSpec, params: RunParams, field: WindField | None = None, irregularities=None
+) -> RunMetrics:
     """The `RunMetrics` of `single_inputs`' result: `cw.run(spec, params)`, or with a
-    measured `field` `run_on_loads(spec, params, aero_loads(spec, params, field))`."""
-    if field is None:
+    measured `field` `run_on_loads(spec, params, aero_loads(spec, params, field))`; with
+    measured track `irregularities` (`deck_irregularities`) the loads of the run's own wind
+    (the synthesised field, or `field`) on the track with them."""
+    if field is None and irregularities is None:
         return run(spec, params)
-    return run_on_loads(spec, params, aero_loads(spec, params, field))
+    if field is None:
+        field = wind_field(spec, params)
+    return run_on_loads(spec, params, aero_loads(spec, params, field), irregularities)

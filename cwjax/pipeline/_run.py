@@ -16,6 +16,7 @@ import numpy as np
 from .._checks import is_concrete
 from ..metrics import RunMetrics, run_metrics
 from ..solve import simulate
+from ..track import with_irregularities
 from ._params import RunParams
 from ._spec import RunSpec
 from ._steps import aero_loads, run_track, wind_field
@@ -72,8 +73,10 @@ def solve_run(vehicle, track, loads, speed, config, window=2.0, temperature=0.01
     return run_metrics(traj, window, temperature)
 
 
-def _solve(spec: RunSpec, params: RunParams, loads) -> RunMetrics:
+def _solve(spec: RunSpec, params: RunParams, loads, irregularities=None) -> RunMetrics:
     track = run_track(spec, params)
+    if irregularities is not None:
+        track = with_irregularities(track, irregularities)
     return solve_run(
         params.vehicle,
         track,
@@ -86,8 +89,8 @@ def _solve(spec: RunSpec, params: RunParams, loads) -> RunMetrics:
 
 
 @eqx.filter_jit
-def _run_on_loads(spec, params, loads):
-    return _solve(spec, params, loads)
+def _run_on_loads(spec, params, loads, irregularities):
+    return _solve(spec, params, loads, irregularities)
 
 
 @eqx.filter_jit
@@ -96,10 +99,12 @@ def _run(spec, params):
     return _solve(spec, params, aero_loads(spec, params, field))
 
 
-def run_on_loads(spec: RunSpec, params: RunParams, loads) -> RunMetrics:
-    """`RunMetrics` of the run with the given `AeroLoads` (on `spec.load_times`)."""
+def run_on_loads(spec: RunSpec, params: RunParams, loads, irregularities=None) -> RunMetrics:
+    """`RunMetrics` of the run with the given `AeroLoads` (on `spec.load_times`), on the
+    spec's track with `irregularities` (`cwjax.track.IrregularityChannels`, e.g. measured:
+    `cwjax.track.read_irregularities_csv`) added when given."""
     check_run(spec, params)
-    return _run_on_loads(spec, params, loads)
+    return _run_on_loads(spec, params, loads, irregularities)
 
 
 def run(spec: RunSpec, params: RunParams) -> RunMetrics:
