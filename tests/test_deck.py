@@ -127,7 +127,13 @@ def test_the_single_deck_has_the_keys_of_the_issue(tmp_path):
     data = tomllib.loads(_init("single", tmp_path).read_text())
     overrides = {"primary": {}, "secondary": {"bump_stop": {}}, "wheel_rail": {}}
     assert data["vehicle"] == {"preset": "class365_like"} | overrides  # commented out
-    assert data["track"] == {"case": "A", "twist_ratio": 126.0, "twist_sign": 1}
+    irregularities = {"distance_column": "distance_m", "unit": "mm"}  # no file: none
+    assert data["track"] == {
+        "case": "A",
+        "twist_ratio": 126.0,
+        "twist_sign": 1,
+        "irregularities": irregularities,
+    }
     assert data["wind"] == {"model": "turbulent", "mean_wind_m_s": 20.0, "seed": 0}
     assert data["run"] == {"speed_m_s": 44.704, "quick": False}
     assert set(data["outputs"]) == {"metrics_csv", "metrics_json", "csv_histories"}
@@ -529,10 +535,11 @@ def test_a_study_run_from_a_deck_keeps_a_copy_of_it(tmp_path, monkeypatch, capsy
 
 
 def _measured_csv(path, duration=8.0, last=380.0, steady=False):
-    """A tiny measured field for the quick case A at 44.704 m/s (it needs 130 … 368.8 m,
-    7.8 s): 20 m/s plus a 3 s oscillation varying along the track, 20 m and 0.1 s apart."""
+    """A tiny measured field for the quick case A at 44.704 m/s (it needs the wind from the
+    onset, 80 m, to the nose at the end, 318.8 m, for 6.7 s): 20 m/s plus a
+    3 s oscillation varying along the track, 20 m and 0.1 s apart, from 60 m."""
     t = np.arange(0.0, duration + 1e-9, 0.1)
-    xs = np.arange(120.0, last + 1e-9, 20.0)
+    xs = np.arange(60.0, last + 1e-9, 20.0)
     gust = 0.0 if steady else 2.0 * np.sin(2 * np.pi * t / 3.0)[None] * np.cos(xs / 50.0)[:, None]
     u = 20.0 + gust * np.ones((xs.size, t.size))
     lines = ["time_s," + ",".join(f"u_at_{x:.1f}_m" for x in xs)]
@@ -569,10 +576,13 @@ def test_a_wind_file_that_does_not_cover_the_run_is_refused(single_text, tmp_pat
     from cwjax.deck import single_inputs, single_run
 
     deck_path = _file_deck(single_text, tmp_path)
+    spec = cw.RunSpec.paper("A", quick=True)  # the deck's quick case
+    run, nose = spec.end - spec.start, spec.end + 0.5 * spec.car_length
     for kwargs, message in (
-        ({"duration": 5.0}, r"the field lasts 5 s; the run needs 7.78\d* s \(348 m at 44.704"),
-        ({"last": 300.0}, r"the field ends at 300 m along the track; the run needs wind up to "
-                          r"368.78 m"),
+        ({"duration": 5.0}, rf"the field lasts 5 s; the run needs {run / 44.704:g} s "
+                            rf"\({run:g} m at 44.704"),
+        ({"last": 300.0}, rf"the field ends at 300 m along the track; the run needs wind up to "
+                          rf"{nose:g} m"),
     ):  # fmt: skip
         _measured_csv(tmp_path / "wind.csv", **kwargs)
         with pytest.raises(ValueError, match="wind.file: " + message):

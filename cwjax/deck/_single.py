@@ -79,8 +79,8 @@ class IrregularityFileTable(DeckTable):
     file: str | None = key(
         None,
         "CSV with a header row: a distance column and one column per channel; a relative "
-        "path is relative to the deck's folder (left out: no irregularities)",
-        example="irregularities.csv",
+        "path is relative to the deck's folder (left out: no irregularities), e.g. "
+        '"recording.csv"',
     )
     distance_column: str = key("distance_m", "name of the distance column (in metres)")
     unit: Literal["m", "mm"] = key("mm", "unit of the channel columns")
