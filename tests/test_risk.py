@@ -6,6 +6,7 @@ file)."""
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 
 import numpy as np
@@ -24,6 +25,7 @@ from cwjax.studies._monte_carlo import (
     quick_risk_layout,
     realisation_bytes,
     realisation_field,
+    realisation_loads,
     risk_problem,
     run_seeds,
 )
@@ -166,6 +168,25 @@ def test_bad_input_is_named_before_any_compile():
         _cli(["--width", "0"])
     with pytest.raises(ValueError, match="--scheduler"):
         _cli(["--scheduler", "tcp://127.0.0.1:1", "--local-workers", "2"])
+    with pytest.raises(ValueError, match=r"wind_angle = 4.0 rad is outside the allowed range"):
+        RiskSpec(wind_angle=4.0)
+    with pytest.raises(ValueError, match=r"--wind-angle-deg = 200; allowed: \[0, 180\] deg"):
+        _cli(["--wind-angle-deg", "200"])
+
+
+def test_a_wind_from_ahead_gives_no_side_force(problem):
+    """The risk study's wind angle reaches the loads: at θ = 0 (a wind from straight ahead)
+    a realisation's side force is exactly 0 at every time, turbulence and all (the normal
+    component is u sin 0); at the default θ = 90° it is the study's cross wind."""
+    spec0 = dataclasses.replace(SPEC, wind_angle=0.0)
+    ahead = risk_problem(spec0, WIND)
+    assert float(ahead.params.wind_angle) == 0.0
+    assert float(problem.params.wind_angle) == math.pi / 2
+    key = keys_for([0], WIND)[0]
+    loads = realisation_loads(ahead, key)
+    assert np.all(np.asarray(loads.side_force) == 0.0)
+    cross = realisation_loads(problem, key)
+    assert float(np.max(np.asarray(cross.side_force))) > 10e3  # N, a 20 m/s cross wind
 
 
 def test_outputs_report_failures(tmp_path):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import time
 
 from ._common import (
@@ -48,6 +49,14 @@ def register(subparsers) -> None:
         help="twist 1:N of the ±faults, N ≥ 10",
     )
     add_deprecated_alias(p, "--twist", "--twist-ratio")
+    p.add_argument(
+        "--wind-angle-deg",
+        type=float,
+        default=90.0,
+        metavar="DEG",
+        help="mean wind's angle to the track [deg], 0 to 180 (90: the paper's cross wind; "
+        "0: from straight ahead)",
+    )
     add_list_argument(
         p,
         "--winds-m-s",
@@ -132,6 +141,8 @@ def run(args: argparse.Namespace) -> int:
         )
     workers = 1 if dask or args.devices != 1 else workers_from(args)
     check_twist_ratio("--twist-ratio", args.twist_ratio)
+    if not 0.0 <= args.wind_angle_deg <= 180.0:
+        raise ValueError(f"--wind-angle-deg = {args.wind_angle_deg:g}; allowed: [0, 180] deg")
     check_mean_winds(args.winds_m_s)
     if not 0 < args.confidence < 1:
         raise ValueError(f"--confidence = {args.confidence:g}; allowed: (0, 1)")
@@ -150,6 +161,7 @@ def run(args: argparse.Namespace) -> int:
         samples=args.samples,
         seed=args.seed,
         layout=quick_risk_layout() if args.quick else risk_layout(),
+        wind_angle=math.radians(args.wind_angle_deg),  # deg at the edge, rad inside
     )
     memory = None if args.memory_gb is None else args.memory_gb * 1e9
     report = reporter_from(args)

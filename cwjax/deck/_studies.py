@@ -82,7 +82,10 @@ class RiskScenarioTable(DeckTable):
 
     case: Case = key("A", "case of the paper's Table 1")
     twist_ratio: float = key(126.0, "twist 1:N of the +-faults", ge=10.0)
-    quick: bool = key(False, "a 160 m section instead of 320 m (a fast look)")
+    wind_angle_deg: float = key(
+        90.0, "mean wind's angle to the track (90: the paper's cross wind)", "deg", ge=0.0, le=180.0
+    )
+    quick: bool = key(False, "a 280 m section (100 m transition) instead of 320 m (a fast look)")
 
 
 class RiskStudyTable(DeckTable):

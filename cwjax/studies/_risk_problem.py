@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 from typing import Any
 
 import equinox as eqx
@@ -122,7 +123,8 @@ class RiskSpec:
     **Fields**: `case` of Table 1 (`"A"`); `twist_ratio` N of the ±1:N twists (126);
     `mean_winds` tuple [m/s], each in (0, 60] (U = 0 has no turbulence, nothing to
     sample); `samples` N realisations per mean wind; `seed` first seed (seeds
-    `seed … seed + N − 1`); `layout` (`risk_layout()`).
+    `seed … seed + N − 1`); `layout` (`risk_layout()`); `wind_angle` θ [rad] in [0, π], the
+    mean wind's angle to the track (π/2: the paper's cross wind; `cwjax.wind.WindSeen`).
     """
 
     case: str = "A"
@@ -131,6 +133,7 @@ class RiskSpec:
     samples: int = DEFAULT_SAMPLES
     seed: int = 0
     layout: PaperLayout = dataclasses.field(default_factory=risk_layout)
+    wind_angle: float = math.pi / 2.0
 
     def __post_init__(self):
         if self.case not in PAPER_CASES:
@@ -144,6 +147,8 @@ class RiskSpec:
             raise ValueError(f"mean_winds = {winds} m/s contains duplicates")
         check_range("samples", self.samples, "", low=1, high=10**7)
         check_range("seed", self.seed, "", low=0, high=2**31 - 1 - int(self.samples))
+        check_range("wind_angle", self.wind_angle, "rad", low=0.0, high=math.pi)
+        object.__setattr__(self, "wind_angle", float(self.wind_angle))
         object.__setattr__(self, "mean_winds", winds)
         object.__setattr__(self, "twist_ratio", float(self.twist_ratio))
         object.__setattr__(self, "samples", int(self.samples))
@@ -235,7 +240,7 @@ def risk_problem(spec: RiskSpec, mean_wind: float, *, vehicle=None, coefficients
     s = spec.scenario(float(mean_wind))
     timing = run_timing(layout, vehicle, coefficients, [s])
     run_spec = scenario_spec(s, layout, timing)
-    params = scenario_params(s, vehicle, coefficients)
+    params = scenario_params(s, vehicle, coefficients).replace(wind_angle=spec.wind_angle)
     return RiskProblem(
         params=params,
         factors=wind_factors(run_spec, params),
