@@ -114,3 +114,38 @@ def test_arrows_point_down(graph, low, high):
 def test_solve_uses_public_vehicle_names(graph):
     bad = sorted(t for t in graph["cwjax.solve._simulate"] if t.startswith("cwjax.vehicle._"))
     assert bad == []
+
+
+def _private_imports_across_packages(edges) -> list[tuple[str, str]]:
+    """(importer, target) where the target is a private module (`_x`) of another package
+    than the importer's (`cwjax.<package>`); the shared root helpers `cwjax._checks`,
+    `_math`, `_types`, `_units`, `_version` are the root package's, open to all."""
+    bad = []
+    for m, ts in edges.items():
+        own = m.split(".")[:2]
+        for t in ts:
+            parts = t.split(".")
+            if len(parts) >= 3 and parts[:2] != own and any(p.startswith("_") for p in parts[2:]):
+                bad.append((m, t))
+    return sorted(bad)
+
+
+def test_the_private_import_finder_finds_one():
+    edges = {"cwjax.deck._a": {"cwjax.studies._b", "cwjax.deck._c", "cwjax._checks"}}
+    assert _private_imports_across_packages(edges) == [("cwjax.deck._a", "cwjax.studies._b")]
+
+
+#: The command-line layer still reaches into the private modules of studies, plot, deck,
+#: aero and track (and the tests patch those modules' functions to stub the studies out);
+#: moving it to the public names, with the tests patching `cwjax.studies.X`, is open
+#: (issue 13). Every other package uses only the public names of the others.
+CLI = "cwjax.cli"
+
+
+def test_no_private_module_of_another_package(graph):
+    bad = [
+        (m, t)
+        for m, t in _private_imports_across_packages(graph)
+        if not (m == CLI or m.startswith(CLI + "."))
+    ]
+    assert bad == []

@@ -15,7 +15,7 @@ from .._units import MM, MPH
 from .._version import __version__
 from ..io import write_csv, write_text
 from ..solve import failure_report
-from ..studies._outputs import history_columns
+from ..studies import history_columns
 from ._single import SingleDeck, applied_cant
 from ._wind_file import deck_field
 

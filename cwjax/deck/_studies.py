@@ -15,8 +15,9 @@ from typing import Annotated, Literal
 import annotated_types as at
 
 from .._units import MPH
-from ..studies._monte_carlo import DEFAULT_SAMPLES, DEFAULT_WINDS
-from ..studies._sensitivity_point import PARAMETERS
+from ..studies import RISK_DEFAULT_SAMPLES as DEFAULT_SAMPLES
+from ..studies import RISK_DEFAULT_WINDS as DEFAULT_WINDS
+from ..studies import SENSITIVITY_PARAMETERS as PARAMETERS
 from ._keys import DeckTable, key, table_type
 
 __all__ = ["PaperDeck", "RiskDeck", "SensitivityDeck", "CWCDeck", "deck_options"]

@@ -24,7 +24,7 @@ import re
 from pathlib import Path
 
 from .._units import KMH, MPH
-from ..io._atomic import atomic_path
+from ..io import atomic_path
 
 #: How the figures spell the wheel unloading ratio ΔQ/Q₀ and the flange-climb ratio.
 DQ_Q = "ΔQ/Q"

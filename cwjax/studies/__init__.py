@@ -2,6 +2,8 @@
 studies beyond the paper (Monte Carlo risk: docs/risk.md; sensitivities: docs/sensitivity.md;
 characteristic wind curves: docs/cwc.md)."""
 
+from . import _monte_carlo as _mc  # noqa: E402
+from . import _sensitivity_point as _sp  # noqa: E402
 from ._cwc import CWCSettings as CWCSettings
 from ._cwc import characteristic_wind_curves as characteristic_wind_curves
 from ._cwc import critical_wind as critical_wind
@@ -16,6 +18,7 @@ from ._monte_carlo import risk_layout as risk_layout
 from ._monte_carlo import risk_problem as risk_problem
 from ._monte_carlo import run_seeds as run_seeds
 from ._outputs import TABLE_COLUMNS as TABLE_COLUMNS
+from ._outputs import history_columns as history_columns
 from ._outputs import study_dataset as study_dataset
 from ._outputs import table_rows as table_rows
 from ._outputs import write_study as write_study
@@ -57,3 +60,9 @@ from ._winds import RunTiming as RunTiming
 from ._winds import run_timing as run_timing
 from ._winds import scenario_loads as scenario_loads
 from ._winds import study_field as study_field
+
+#: `cwjax risk`'s default mean winds [m/s] and realisations per wind.
+RISK_DEFAULT_WINDS = _mc.DEFAULT_WINDS
+RISK_DEFAULT_SAMPLES = _mc.DEFAULT_SAMPLES
+#: The parameters a sensitivity study can differentiate (`SensitivityPoint` fields).
+SENSITIVITY_PARAMETERS = _sp.PARAMETERS

@@ -43,7 +43,7 @@ from .._units import KMH
 from ..aero import AeroLoads, class365_leading_car
 from ..solve import SimulationConfig, simulate
 from ..track import straight
-from ..vehicle._quasistatic import ThreeMassModel, quasi_static_response
+from ..vehicle import ThreeMassModel, quasi_static_response
 from ._compile_cache import enable_compile_cache
 from ._cwc_loads import hat_loads, turbulent_loads
 from ._roots import illinois, newton_bracketed

@@ -246,8 +246,7 @@ FIGURES = (
 
 def write_figures(result: PaperResult, out: str | os.PathLike, ds=None) -> list[Path]:
     """The study figures (PNG, atomic) into `out`; returns the paths written."""
-    from ..plot import save_figure
-    from ..plot._paper import plot_ratio_histories, plot_side_force, plot_sudden
+    from ..plot import plot_ratio_histories, plot_side_force, plot_sudden, save_figure
 
     out = Path(out)
     ds = study_dataset(result) if ds is None else ds

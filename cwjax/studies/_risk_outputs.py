@@ -262,8 +262,7 @@ def write_risk(result: RiskResult, out: str | os.PathLike, *, figures: bool = Tr
         write_text(out / "timings.txt", timing_text),
     ]
     if figures:
-        from ..plot import save_figure
-        from ..plot._risk import plot_convergence, plot_fragility, plot_histograms
+        from ..plot import plot_convergence, plot_fragility, plot_histograms, save_figure
 
         for name, fn in zip(
             FIGURES, (plot_fragility, plot_histograms, plot_convergence), strict=True
