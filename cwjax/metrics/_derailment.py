@@ -20,6 +20,8 @@ from .._checks import check_positive, is_concrete
 from .._math import logsumexp_max
 
 __all__ = [
+    "UNLOADING_LIMIT",
+    "FLANGE_CLIMB_LIMIT",
     "flange_climb_ratio",
     "unloading_ratio",
     "sliding_mean",
@@ -30,6 +32,11 @@ __all__ = [
     "quantile",
     "en14363_percentiles",
 ]
+
+#: Full unloading ΔQ/Q = 1 [-]: the wheel carries no load (roll-over starts; Baker et al. §1).
+UNLOADING_LIMIT = 1.0
+#: Flange-climb limit Y/Q = 1.2 [-] (Nadal criterion, the GM/RT2141 limit).
+FLANGE_CLIMB_LIMIT = 1.2
 
 
 def flange_climb_ratio(Y, Q, *, min_load=1.0):

@@ -25,14 +25,14 @@ from pathlib import Path
 
 from .._units import KMH, MPH
 from ..io import atomic_path
+from ..metrics import FLANGE_CLIMB_LIMIT as FLANGE_CLIMB_LIMIT
+from ..metrics import UNLOADING_LIMIT as UNLOADING_LIMIT
 
 #: How the figures spell the wheel unloading ratio ΔQ/Q₀ and the flange-climb ratio.
 DQ_Q = "ΔQ/Q"
 Y_Q = "Y/Q"
-#: Full unloading (ΔQ/Q = 1, the wheel lifts off) and the flange-climb limit Y/Q = 1.2
-#: (Nadal; GM/RT2141), drawn as labelled marker lines.
-UNLOADING_LIMIT = 1.0
-FLANGE_CLIMB_LIMIT = 1.2
+#: Full unloading (ΔQ/Q = 1) and the flange-climb limit (Y/Q = 1.2) come from
+#: `cwjax.metrics` (one value for the figures and the studies), drawn as labelled marker lines.
 #: Room [points] one secondary speed axis takes beside its parent axes.
 SPEED_AXES_PAD = 36.0
 #: Marker lines carry this gid, so tests (and users) can find them.

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..metrics import FLANGE_CLIMB_LIMIT, UNLOADING_LIMIT
 from ._paper import PaperResult
 
 __all__ = ["report_markdown", "findings"]
@@ -207,7 +208,8 @@ def findings(result: PaperResult) -> list[dict]:
     dq = np.asarray(result.metrics.peak_unloading_ratio, float)
     yq = np.asarray(result.metrics.peak_flange_climb_ratio, float)
     good = ~np.isnan(dq)
-    share = np.mean(dq[good] / 1.0 >= yq[good] / 1.2) if good.any() else float("nan")
+    util = dq[good] / UNLOADING_LIMIT >= yq[good] / FLANGE_CLIMB_LIMIT
+    share = np.mean(util) if good.any() else float("nan")
     add(
         "Roll-over (ΔQ/Q) is the governing mechanism",
         "peak ΔQ/Q / 1.0 ≥ peak Y/Q / 1.2 (limit utilisation) in every run",

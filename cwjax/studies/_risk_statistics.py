@@ -20,6 +20,7 @@ import jax
 import numpy as np
 
 from .._checks import check_range
+from ..metrics import FLANGE_CLIMB_LIMIT as FLANGE_CLIMB_LIMIT
 
 __all__ = [
     "THRESHOLDS",
@@ -33,8 +34,8 @@ __all__ = [
 
 #: ΔQ/Q levels whose exceedance probability is reported (issue 7 §1).
 THRESHOLDS = (0.9, 1.0)
-#: Y/Q limit (GM/RT2141, as in docs/paper.md); its exceedance goes to the NetCDF.
-FLANGE_CLIMB_LIMIT = 1.2
+# FLANGE_CLIMB_LIMIT: the Y/Q limit (GM/RT2141, `cwjax.metrics`); its exceedance goes to
+# the NetCDF.
 
 
 def clopper_pearson(k, n, confidence: float = 0.95):
