@@ -2,6 +2,7 @@
 leaves), `run(spec, params)` → `RunMetrics`; every study is "which leaves vary and how the
 results are reduced" (docs/architecture.md)."""
 
+from ..solve import step_budget as step_budget
 from ._layout import CASE_DIRECTION as CASE_DIRECTION
 from ._layout import PaperLayout as PaperLayout
 from ._layout import shelter_end as shelter_end
@@ -17,7 +18,6 @@ from ._spec import SCENARIOS as SCENARIOS
 from ._spec import WINDS as WINDS
 from ._spec import RunSpec as RunSpec
 from ._spec import RunTiming as RunTiming
-from ._spec import step_budget as step_budget
 from ._steps import aero_loads as aero_loads
 from ._steps import exposed_wind as exposed_wind
 from ._steps import layout_track as layout_track

@@ -42,18 +42,16 @@ def check_run(spec: RunSpec, params: RunParams) -> None:
                 "sizes the wind and load grids for the slowest run)"
             )
     if is_concrete((params.speed, params.radius, params.cant_deficiency)):
-        cant = np.asarray(params.applied_cant, float)
-        if np.any(cant < -1e-12):
-            i = int(np.argmin(cant))
-            pick = lambda x: float(np.broadcast_to(np.asarray(x, float), cant.shape).flat[i])  # noqa: E731
-            balance = pick(params.applied_cant + params.cant_deficiency)
+        leaves = (params.speed, params.radius, params.cant_deficiency, params.applied_cant)
+        v, r, d, e = (np.ravel(x) for x in np.broadcast_arrays(*map(np.asarray, leaves)))
+        if np.any(e < -1e-12):
+            i = int(np.argmin(e))
+            balance = 1e3 * (e[i] + d[i])
             raise ValueError(
-                f"applied cant = {1e3 * float(cant.flat[i]):.1f} mm (balance cant "
-                f"{1e3 * balance:.1f} mm at speed {pick(params.speed):g} m/s on radius "
-                f"{pick(params.radius):g} m, minus cant_deficiency "
-                f"{1e3 * pick(params.cant_deficiency):.1f} mm) is negative; allowed: "
-                f"cant_deficiency <= {1e3 * balance:.1f} mm at this speed (a curve canted "
-                "towards its outside is not a track layout)"
+                f"applied cant = {1e3 * e[i]:.1f} mm (balance cant {balance:.1f} mm at speed "
+                f"{v[i]:g} m/s on radius {r[i]:g} m, minus cant_deficiency {1e3 * d[i]:.1f} mm) "
+                f"is negative; allowed: cant_deficiency <= {balance:.1f} mm at this speed (a "
+                "curve canted towards its outside is not a track layout)"
             )
     veh = params.vehicle
     if is_concrete((veh.bogie_semi_spacing, veh.semi_wheelbase)):

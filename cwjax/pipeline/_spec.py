@@ -23,7 +23,7 @@ import numpy as np
 
 from .._checks import check_range
 from ..aero import class365_leading_car
-from ..solve import SimulationConfig
+from ..solve import SimulationConfig, step_budget
 from ..track import PAPER_CASES
 from ..vehicle import class365_like
 from ._layout import CASE_DIRECTION, PaperLayout, shelter_end, twist_places
@@ -65,13 +65,6 @@ class RunTiming:
     def nose_start(self) -> float:
         """Track position [m] of the car's front end at `t = 0`."""
         return self.start + 0.5 * self.car_length
-
-
-def step_budget(max_duration: float, steps_per_second: float = 4000.0) -> int:
-    """Solver step budget for a run of `max_duration` [s]: a power of two of
-    `steps_per_second · max_duration + 2000` (nearby durations share one compiled
-    function; a run that exhausts it is reported as failed, never silently truncated)."""
-    return 1 << int(math.ceil(math.log2(steps_per_second * max_duration + 2000)))
 
 
 class RunSpec(eqx.Module):

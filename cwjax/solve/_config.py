@@ -2,10 +2,26 @@
 
 from __future__ import annotations
 
+import math
+
 import diffrax
 import equinox as eqx
 
-__all__ = ["SimulationConfig", "SOLVERS", "ADJOINTS"]
+__all__ = ["SimulationConfig", "SOLVERS", "ADJOINTS", "step_budget"]
+
+
+def step_budget(duration: float, steps_per_second: float = 4000.0, constant_step=None) -> int:
+    """Solver step budget (`max_steps`, static) for a run of `duration` [s]: a power of two
+    of `steps_per_second · duration + 2000` (adaptive steps) or of `duration /
+    constant_step + 10` (a constant step [s]), so that nearby speeds and lengths share one
+    compiled function; the loop stops at the end of the run, not at the budget, and a run
+    that exhausts it is reported as failed, never silently truncated."""
+    if constant_step is not None:
+        needed = math.ceil(duration / constant_step) + 10
+    else:
+        needed = steps_per_second * duration + 2000
+    return 1 << int(math.ceil(math.log2(needed)))
+
 
 SOLVERS = ("tsit5", "dopri5", "dopri8", "kvaerno5", "kvaerno3")
 ADJOINTS = ("recursive", "forward", "direct")

@@ -26,7 +26,7 @@ from .._checks import check_range, is_concrete
 from .._math import safe_sqrt
 from ..metrics import flange_climb_ratio as _flange_climb_ratio
 from ..vehicle import RunInputs, Vehicle, equilibrium, evaluate, kinematics, state
-from ._config import SimulationConfig
+from ._config import SimulationConfig, step_budget
 
 __all__ = ["Trajectory", "SimulationError", "simulate", "failure_report", "validate_vehicle"]
 
@@ -413,13 +413,7 @@ def simulate(vehicle, track, speed, loads=None, *, config: SimulationConfig = _D
     if config.max_steps is not None:
         max_steps = int(config.max_steps)
     else:
-        # a power of two, so that nearby speeds or lengths share one compiled function
-        # (`max_steps` is static; the loop stops at the end of the run, not at the budget)
-        if config.constant_step is not None:
-            needed = math.ceil(duration / config.constant_step) + 10
-        else:
-            needed = config.steps_per_second * duration + 2000
-        max_steps = 1 << int(math.ceil(math.log2(needed)))
+        max_steps = step_budget(duration, config.steps_per_second, config.constant_step)
     inputs = RunInputs(
         vehicle=_strongly_typed(vehicle, python_floats=True),
         track=_strongly_typed(track),

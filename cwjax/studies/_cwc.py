@@ -41,7 +41,7 @@ import numpy as np
 from .. import metrics
 from .._units import KMH
 from ..aero import AeroLoads, class365_leading_car
-from ..solve import SimulationConfig, simulate
+from ..solve import SimulationConfig, simulate, step_budget
 from ..track import straight
 from ..vehicle import ThreeMassModel, quasi_static_response
 from ._compile_cache import enable_compile_cache
@@ -223,10 +223,7 @@ def cwc_layout(vehicle, speeds, settings: CWCSettings | None = None, coefficient
     track = straight(end + half + ds)
     duration = run / float(v.min())
     n_t = int(math.ceil(duration / settings.loads_dt)) + 3
-    if settings.constant_step is not None:
-        max_steps = int(math.ceil(duration / settings.constant_step)) + 10
-    else:
-        max_steps = 1 << int(math.ceil(math.log2(settings.steps_per_second * duration + 2000)))
+    max_steps = step_budget(duration, settings.steps_per_second, settings.constant_step)
     config = SimulationConfig(
         rtol=settings.rtol,
         atol=settings.atol,
