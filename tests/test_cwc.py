@@ -1,10 +1,12 @@
-"""Characteristic wind curves (`cwjax.studies._cwc`, `cwjax cwc`).
+"""Characteristic wind curves (`cwjax.studies._cwc`, `cwjax cwc`) on the run pipeline
+(`cwjax.pipeline.cwc_runs`: each evaluation is `cwjax.run(spec, params)`).
 
-One compiled forward-mode criterion (fixed step, so runs are deterministic and finite
-differences are clean) is shared by every dynamic test: Newton vs the bracket-only method on
-the same function, the Newton derivative vs central differences, and the dynamic model under
-a slowly ramped steady wind vs the quasi-static three-mass oracle. Short runs: 80 m of track
-(τ = 0.4 s gust) at 40 m/s, 20 m/s for the ramp.
+One compiled forward-mode criterion of the Chinese-hat spec (`jax.jvp` of `cwjax.run` along
+the mean wind; fixed step, so runs are deterministic and finite differences are clean) is
+shared by every dynamic test: Newton vs the bracket-only method on the same function, the
+Newton derivative vs central differences at 90° and 60°. The dynamic model under a slowly
+ramped steady load vs the quasi-static three-mass oracle runs `cwjax.run_on_loads` on the
+same spec. Short runs: 80 m of track (τ = 0.4 s gust) at 40 m/s, 20 m/s for the ramp.
 """
 
 import argparse
@@ -21,7 +23,7 @@ import pytest
 import cwjax as cw
 from cwjax._math import smooth_step
 from cwjax.cli import _cwc as cli
-from cwjax.pipeline import cwc_turbulence
+from cwjax.pipeline import at_wind, cwc_loads, cwc_loads_jvp, wind_field
 from cwjax.report import write_cwc
 from cwjax.studies import _cwc as cwc
 from cwjax.vehicle._quasistatic import ThreeMassModel
@@ -35,19 +37,18 @@ STEP = 5e-4  # s, fixed Tsit5 step (stable: the adaptive controller settles near
 def setup():
     veh = cw.vehicle.class365_like()
     settings = cwc.CWCSettings(gust_time_constant=0.4, constant_step=STEP, xtol=0.005)
-    layout = cwc.cwc_layout(veh, [V_RAMP, V_HAT], settings)
-    criterion = cwc.criterion_function(veh, layout)
+    runs = cwc.cwc_runs(veh, [V_RAMP, V_HAT], settings)
     model = ThreeMassModel.from_vehicle(veh)
-    return veh, layout, criterion, model
+    return veh, runs, model
 
 
 @pytest.fixture(scope="module")
 def newton(setup):
-    veh, layout, criterion, model = setup
-    qs = cwc.critical_wind(veh, layout, V_HAT, "chinese_hat", "quasi-static", model=model)
+    veh, runs, model = setup
+    qs = cwc.critical_wind(runs, V_HAT, "chinese_hat", "quasi-static", model=model)
     last = {}
-    r = cwc.dynamic_residual(layout, V_HAT, "chinese_hat", criterion, last=last)
-    s = layout.settings
+    r = cwc.dynamic_residual(runs, V_HAT, "chinese_hat", last=last)
+    s = runs.settings
     res = cwc.newton_bracketed(
         r, qs["critical_wind_m_s"], s.wind_min, s.wind_max, xtol=s.xtol, ftol=s.ftol
     )
@@ -65,9 +66,9 @@ def test_newton_matches_bracket_only(setup, newton):
     """Newton (autodiff derivative) and Illinois (values only) on the same deterministic
     function converge to the same root: each stops within xtol (bracket) or |f| ≤ ftol
     (|ΔU| ≤ ftol / f′ ≈ 1e-4 / 0.02 = 5e-3 m/s), so they agree to 2·xtol."""
-    veh, layout, criterion, model = setup
+    veh, runs, model = setup
     qs, res, r, last = newton
-    s = layout.settings
+    s = runs.settings
     assert res.converged
     print(
         f"Newton: U* = {res.root:.4f} m/s, {res.evaluations} runs "
@@ -82,10 +83,16 @@ def test_newton_matches_bracket_only(setup, newton):
     # the criterion at the root: smooth peak = threshold, hard peak just below it
     # (peak ≤ smooth peak ≤ peak + T log n)
     r(res.root)
-    n = last["aux"]["signal"].size
-    peak = float(last["aux"]["peak"])
+    m = last["metrics"]
+    n = m.running_gear_unloading.size
+    peak = float(m.peak_running_gear_unloading)
     assert s.threshold - s.temperature * math.log(n) - 2 * s.ftol <= peak <= s.threshold + s.ftol
-    assert bool(last["aux"]["ok"])
+    assert bool(m.ok)
+    # the metric is the mean of the windward wheels' ΔQ/Q (both from the same RunMetrics)
+    gears = np.asarray(m.running_gear_unloading)
+    wheels = np.asarray(m.unloading)
+    np.testing.assert_allclose(gears[:, 1], 0.5 * (wheels[:, 5] + wheels[:, 7]), rtol=1e-14)
+    assert peak == np.max(gears)
 
 
 def test_newton_derivative_matches_finite_differences(setup, newton):
@@ -110,16 +117,15 @@ def test_slow_steady_wind_matches_the_oracle(setup):
     (≤ 6.3 mm, i.e. ≤ 6.3/753 = 0.008 of ΔQ/Q0 by the moment of the shifted weight), the
     moving contact points and contact angles (same order), residual sway of the ramp
     (≤ 0.005 with the air-spring damping), bump-stop rounding (1 mm, < 0.001)."""
-    veh, layout, criterion, model = setup
-    t = jnp.asarray(layout.load_times)
+    veh, runs, model = setup
+    t = jnp.asarray(runs.hat.load_times)
     F = 60e3 * smooth_step(t, 0.0, 2.5)
     loads = cw.aero.AeroLoads(t, F, 0.27 * F, -1.42 * F, jnp.zeros_like(t))
-    tangent = jax.tree.map(jnp.zeros_like, loads)
-    _, _, aux = criterion(loads, tangent, V_RAMP)
-    dyn = np.asarray(aux["signal"])[-5]
-    qs_peak, qs_signal = cwc.quasi_static_peak(model, loads, layout, V_RAMP)
+    m = cw.pipeline.run_on_loads(runs.hat, runs.params("chinese_hat", V_RAMP, 0.0), loads)
+    dyn = np.asarray(m.running_gear_unloading)[-5]
+    qs_peak, qs_signal = cwc.quasi_static_peak(model, loads, runs.hat, V_RAMP)
     print(f"steady 60 kN: dynamic gears {dyn}, oracle {qs_signal[-5]}")
-    assert bool(aux["ok"])
+    assert bool(m.ok)
     assert qs_signal[-5, 0] > 0.3  # a large load transfer, bump stops engaged
     np.testing.assert_allclose(dyn, qs_signal[-5], atol=0.02)
 
@@ -128,29 +134,35 @@ def test_turbulent_loads_smooth_in_wind_and_reproducible(setup):
     """The turbulent loads' derivative w.r.t. U (through the Cholesky factors of the field)
     matches a central difference (the phases do not depend on U), the same seed repeats
     exactly and another seed differs."""
-    veh, layout, criterion, model = setup
-    loads, tangent = cwc.turbulent_loads(layout, 25.0, V_HAT, seed=3)
+    veh, runs, model = setup
+
+    def params(u, seed=3):
+        return runs.params("turbulent", V_HAT, u, seed=seed)
+
+    loads, tangent = cwc_loads_jvp(runs, "turbulent", params(25.0))
     h = 1e-4
-    lp, _ = cwc.turbulent_loads(layout, 25.0 + h, V_HAT, seed=3)
-    lm, _ = cwc.turbulent_loads(layout, 25.0 - h, V_HAT, seed=3)
+    lp = cwc_loads(runs, "turbulent", params(25.0 + h))
+    lm = cwc_loads(runs, "turbulent", params(25.0 - h))
     fd = (np.asarray(lp.side_force) - np.asarray(lm.side_force)) / (2 * h)
     d = np.asarray(tangent.side_force)
     np.testing.assert_allclose(d, fd, rtol=1e-6, atol=1e-6 * np.max(np.abs(d)))
-    again, _ = cwc.turbulent_loads(layout, 25.0, V_HAT, seed=3)
+    again, _ = cwc_loads_jvp(runs, "turbulent", params(25.0))
     np.testing.assert_array_equal(np.asarray(again.side_force), np.asarray(loads.side_force))
-    other, _ = cwc.turbulent_loads(layout, 25.0, V_HAT, seed=4)
+    other = cwc_loads(runs, "turbulent", params(25.0, seed=4))
     assert np.max(np.abs(np.asarray(other.side_force) - np.asarray(loads.side_force))) > 1e3
     assert np.all(np.asarray(tangent.times) == 0.0)
 
 
 def test_quasi_static_cwc_is_the_oracle_root(setup):
     """The quasi-static critical wind makes the oracle's peak equal the threshold."""
-    veh, layout, criterion, model = setup
-    out = cwc.critical_wind(veh, layout, V_HAT, "chinese_hat", "quasi-static", model=model)
-    loads, _ = cwc.hat_loads(layout, out["critical_wind_m_s"], V_HAT)
-    peak, _ = cwc.quasi_static_peak(model, loads, layout, V_HAT)
+    veh, runs, model = setup
+    out = cwc.critical_wind(runs, V_HAT, "chinese_hat", "quasi-static", model=model)
+    loads = cwc_loads(
+        runs, "chinese_hat", runs.params("chinese_hat", V_HAT, out["critical_wind_m_s"])
+    )
+    peak, _ = cwc.quasi_static_peak(model, loads, runs.hat, V_HAT)
     assert out["converged"]
-    assert peak == pytest.approx(layout.settings.threshold, abs=layout.settings.ftol)
+    assert peak == pytest.approx(runs.settings.threshold, abs=runs.settings.ftol)
 
 
 def test_root_finders_on_a_known_function():
@@ -169,17 +181,17 @@ def test_root_finders_on_a_known_function():
 
 
 def test_bad_input_raises_before_compiling(setup):
-    veh, layout, criterion, model = setup
+    veh, runs, model = setup
     with pytest.raises(ValueError, match="threshold"):
         cwc.CWCSettings(threshold=1.5)
     with pytest.raises(ValueError, match="averaging"):
         cwc.CWCSettings(averaging="median")
     with pytest.raises(ValueError, match="speeds"):
-        cwc.cwc_layout(veh, [0.0, 30.0])
+        cwc.cwc_runs(veh, [0.0, 30.0])
     with pytest.raises(ValueError, match="wind_model"):
-        cwc.critical_wind(veh, layout, V_HAT, "storm", "dynamic")
+        cwc.critical_wind(runs, V_HAT, "storm", "dynamic")
     with pytest.raises(ValueError, match="speed"):
-        cwc.critical_wind(veh, layout, 80.0, "chinese_hat", "dynamic")
+        cwc.critical_wind(runs, 80.0, "chinese_hat", "dynamic")
     parser = argparse.ArgumentParser()
     cli.register(parser.add_subparsers())
     args = parser.parse_args(["cwc", "--speeds-kmh", "5"])
@@ -247,8 +259,8 @@ ANGLES_DEG = (30.0, 60.0, 90.0, 120.0)
 def angle_sweep(setup):
     """Quasi-static Chinese-hat CWC at 72 and 144 km/h (the layout's 20 and 40 m/s) over
     four wind angles in one call, and the same at the default angle (90°) alone."""
-    veh, layout, criterion, model = setup
-    kw = dict(wind_models=("chinese_hat",), methods=("quasi-static",), settings=layout.settings)
+    veh, runs, model = setup
+    kw = dict(wind_models=("chinese_hat",), methods=("quasi-static",), settings=runs.settings)
     speeds = [V_RAMP * 3.6, V_HAT * 3.6]  # km/h
     rows, details = cwc.characteristic_wind_curves(
         veh, speeds, wind_angles=[math.radians(a) for a in ANGLES_DEG], **kw
@@ -263,9 +275,10 @@ def _by_angle(rows, kmh):
     }
 
 
-# The CWC load functions as they were before wind angles (commit a72e7a2), kept verbatim
-# in structure (jit of a jvp of a jit, the same traced and static arguments), so that
-# "bit for bit" compares against the code users ran, not against a re-derivation.
+# The CWC load functions as they were before the CWC moved onto the pipeline (commit
+# 5584415, before wind angles a72e7a2): a second implementation of its winds — the hat as a
+# `ChineseHatGust` of mean U and peak (1 + g I) U at one station, the turbulence through
+# `seen_by_train` directly — against which the pipeline's steps are checked.
 @eqx.filter_jit
 def _old_hat_loads(coefficients, mean_wind, speed, times, peak_time, settings):
     gust = cw.wind.ChineseHatGust(
@@ -280,47 +293,59 @@ def _old_hat_loads(coefficients, mean_wind, speed, times, peak_time, settings):
 
 
 @eqx.filter_jit
-def _old_hat_loads_jvp(coefficients, mean_wind, speed, times, peak_time, settings):
-    def f(u):
-        return _old_hat_loads(coefficients, u, speed, times, peak_time, settings)
-
-    return jax.jvp(f, (mean_wind,), (jnp.ones_like(mean_wind),))
-
-
-@eqx.filter_jit
 def _old_turbulent_loads_of_field(coefficients, field, speed, times, nose_start, stations):
-    seen = cw.wind.seen_by_train(field, speed, nose_start, times=times, stations=stations)
+    seen = cw.wind.seen_by_train(
+        field, speed, nose_start, times=times, stations=stations, beyond_field="hold"
+    )
     return cw.aero.unsteady_loads(coefficients, seen)
 
 
-def test_cross_wind_loads_are_the_angle_free_loads_bit_for_bit(setup):
-    """At θ = 90° the CWC loads (and their U-derivative) equal, bit for bit, those of the
-    CWC load functions before wind angles (above), for the hat and the turbulent field;
-    another angle changes them."""
-    veh, layout, criterion, model = setup
-    times = jnp.asarray(layout.load_times)
+def test_cwc_loads_are_the_pre_pipeline_loads(setup):
+    """At θ = 90° the pipeline's CWC loads and their U-derivative (`cwc_loads_jvp`: the hat
+    as the gust scenario's rise `g I U` over the steady wind at the spec's five stations; the
+    turbulence as `aero_loads` of `wind_field`) equal those of the CWC's own load functions
+    before the pipeline (above) to rounding: relative 1e-14 of each channel's largest value
+    (measured ≤ 3.2e-15; the hat's yaw moment is 0 from one station, ≈ 1e-10 N m from five
+    uniform ones, so the moments are scaled by the side force × car length); another angle
+    changes them."""
+    veh, runs, model = setup
     u, v = jnp.asarray(30.0), jnp.asarray(V_HAT)
-    hat = _old_hat_loads_jvp(layout.coefficients, u, v, times, layout.peak_time, layout.settings)
-    field_of, stations = cwc_turbulence(layout, 3)
-    nose = layout.start + layout.nose_offset
+    times = jnp.asarray(runs.hat.load_times)
+    lever = float(runs.coefficients.car_length)
+    hat = jax.jvp(
+        lambda x: _old_hat_loads(runs.coefficients, x, v, times, runs.hat.gust.time, runs.settings),
+        (u,),
+        (jnp.ones_like(u),),
+    )
+    spec = runs.turbulent
+    base = runs.params("turbulent", V_HAT, 30.0, seed=3)
 
     def turbulent(x):
+        field = wind_field(spec, at_wind(base, x, None))
+        stations = jnp.asarray(spec.stations)
         return _old_turbulent_loads_of_field(
-            layout.coefficients, field_of(x), v, times, nose, stations
+            runs.coefficients, field, v, times, spec.nose_start, stations
         )
 
     cases = (
-        (hat, lambda a: cwc.hat_loads(layout, 30.0, V_HAT, a)),
-        (
-            jax.jvp(turbulent, (u,), (jnp.ones_like(u),)),
-            lambda a: cwc.turbulent_loads(layout, 30.0, V_HAT, 3, a),
-        ),
+        ("chinese_hat", hat),
+        ("turbulent", jax.jvp(turbulent, (u,), (jnp.ones_like(u),))),
     )
-    for (ref, dref), new in cases:
+    for wind_model, (ref, dref) in cases:
+
+        def new(angle, wind_model=wind_model):
+            p = runs.params(wind_model, V_HAT, 30.0, seed=3, wind_angle=angle)
+            return cwc_loads_jvp(runs, wind_model, p)
+
         loads, tangent = new(math.pi / 2)
         for name in ("side_force", "lift", "roll_moment", "yaw_moment"):
-            np.testing.assert_array_equal(np.asarray(getattr(loads, name)), getattr(ref, name))
-            np.testing.assert_array_equal(np.asarray(getattr(tangent, name)), getattr(dref, name))
+            for got, want, scale_of in ((loads, ref, ref), (tangent, dref, dref)):
+                scale = np.max(np.abs(np.asarray(scale_of.side_force)))
+                if name in ("roll_moment", "yaw_moment"):
+                    scale *= lever
+                np.testing.assert_allclose(
+                    np.asarray(getattr(got, name)), getattr(want, name), rtol=0, atol=1e-14 * scale
+                )
         oblique, _ = new(math.radians(80.0))
         assert np.max(np.abs(np.asarray(oblique.side_force) - np.asarray(ref.side_force))) > 1e2
 
@@ -351,13 +376,13 @@ def test_wind_angle_limits_head_and_tail_wind(angle_sweep, setup):
     relative air speed. The peak yaw reported is the velocity triangle's at the hat's peak,
     `atan2(U_p sin θ, V + U_p cos θ)`, `U_p = (1 + g I) U*`."""
     speeds, rows, details, plain = angle_sweep
-    veh, layout, criterion, model = setup
+    veh, runs, model = setup
     for kmh in speeds:
         u = _by_angle(rows, kmh)
         assert u[30.0] > u[90.0] and u[60.0] < u[120.0]
     for d in details:
         theta, v = math.radians(d["wind_angle_deg"]), d["train_speed_kmh"] / 3.6
-        up = layout.settings.gust_peak_ratio * d["critical_wind_m_s"]
+        up = runs.settings.gust_peak_ratio * d["critical_wind_m_s"]
         expected = math.degrees(math.atan2(up * math.sin(theta), v + up * math.cos(theta)))
         assert d["peak_yaw_deg"] == pytest.approx(expected, rel=1e-9)
 
@@ -368,21 +393,23 @@ def test_steady_oblique_wind_is_a_cross_wind_at_the_relative_train_speed(setup):
     oracle sees no speed on straight track, so the critical wind at θ makes the 90°
     criterion at (U* sin θ, V + U* cos θ) reach the threshold, for a headwind and a
     tailwind part."""
-    veh, layout, criterion, model = setup
-    steady = cwc.cwc_layout(
+    veh, runs, model = setup
+    # the speeds the grids cover span the relative speeds V ± U* cos θ
+    steady = cwc.cwc_runs(
         veh,
-        [V_RAMP, V_HAT],
-        dataclasses.replace(layout.settings, gust_peak_factor=0.0, wind_max=100.0),
+        [5.0, 2 * V_HAT],
+        dataclasses.replace(runs.settings, gust_peak_factor=0.0, wind_max=100.0),
     )
     for deg in (60.0, 120.0):
         theta = math.radians(deg)
         out = cwc.critical_wind(
-            veh, steady, V_HAT, "chinese_hat", "quasi-static", model=model, wind_angle=theta
+            steady, V_HAT, "chinese_hat", "quasi-static", model=model, wind_angle=theta
         )
         u = out["critical_wind_m_s"]
         v_rel = V_HAT + u * math.cos(theta)
-        loads, _ = cwc.hat_loads(steady, u * math.sin(theta), v_rel)
-        peak, _ = cwc.quasi_static_peak(model, loads, steady, v_rel)
+        cross = steady.params("chinese_hat", v_rel, u * math.sin(theta))
+        loads = cwc_loads(steady, "chinese_hat", cross)
+        peak, _ = cwc.quasi_static_peak(model, loads, steady.hat, v_rel)
         print(f"{deg:g} deg: U* = {u:.4f} m/s; 90 deg at V' = {v_rel:.3f} m/s: peak {peak:.6f}")
         assert out["converged"]
         assert peak == pytest.approx(steady.settings.threshold, abs=steady.settings.ftol)
@@ -392,9 +419,9 @@ def test_dynamic_derivative_at_an_oblique_wind(setup, newton):
     """The dynamic residual at θ = 60° (same compiled criterion; the U sin θ, V + U cos θ
     of the loads differentiated by jvp) vs a central difference (h = 1e-3 m/s, tolerance
     1e-3 relative, as at 90°), near the 90° root (a headwind part: the peak is higher)."""
-    veh, layout, criterion, model = setup
+    veh, runs, model = setup
     qs, res, r90, last = newton
-    r = cwc.dynamic_residual(layout, V_HAT, "chinese_hat", criterion, wind_angle=math.radians(60.0))
+    r = cwc.dynamic_residual(runs, V_HAT, "chinese_hat", wind_angle=math.radians(60.0))
     u0, h = res.root, 1e-3
     f0, df = r(u0)
     fd = (r(u0 + h)[0] - r(u0 - h)[0]) / (2 * h)
@@ -408,8 +435,8 @@ def test_an_angle_above_wind_max_is_inf_in_a_sweep(setup):
     wind_max = 60 m/s at 40 m/s (U* ≈ 64.5 m/s with a wider search): alone that is the
     "raise wind_max" error; in a sweep over angles U* = inf and the envelope takes the
     other angles' minimum."""
-    veh, layout, criterion, model = setup
-    unit = (veh, layout, model, V_HAT, "chinese_hat", None, math.radians(150.0), ("quasi-static",))
+    veh, runs, model = setup
+    unit = (runs, model, V_HAT, "chinese_hat", None, math.radians(150.0), ("quasi-static",))
     with pytest.raises(ValueError, match="raise wind_max"):
         cwc._cwc_unit((*unit, False))
     [(method, out)] = cwc._cwc_unit((*unit, True))
@@ -425,10 +452,10 @@ def test_an_angle_above_wind_max_is_inf_in_a_sweep(setup):
 
 
 def test_bad_wind_angles_raise_before_compiling(setup):
-    veh, layout, criterion, model = setup
+    veh, runs, model = setup
     for bad in (0.0, math.pi, -0.1, math.nan):
         with pytest.raises(ValueError, match="wind_angle = .* is outside \\(0, pi\\) rad"):
-            cwc.critical_wind(veh, layout, V_HAT, "chinese_hat", "dynamic", wind_angle=bad)
+            cwc.critical_wind(runs, V_HAT, "chinese_hat", "dynamic", wind_angle=bad)
     with pytest.raises(ValueError, match="wind_angles must be distinct"):
         cwc.characteristic_wind_curves(veh, [144.0], wind_angles=[1.0, 1.0])
     parser = argparse.ArgumentParser()

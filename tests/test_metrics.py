@@ -177,3 +177,49 @@ def test_window_mean_of_a_piecewise_linear_signal_equals_sliding_mean():
     )
     with pytest.raises(ValueError, match="window"):
         m.window_mean(c, S, 0.0)
+
+
+def test_running_gear_unloading_of_linear_wheel_loads():
+    """`RunMetrics.running_gear_unloading`: per running gear the mean ΔQ/Q of its windward
+    (right-hand) wheels ws1R, ws2R | ws3R, ws4R. Wheel loads linear in distance have a 2 m
+    window mean equal to their value at the window's centre (exact, from the trapezoid
+    running integral), so inside the record the criterion is `(Q0 − Q(s))/Q0` averaged over
+    the two wheels, written out here; its peak, gear and place, and the smooth peak within
+    `[peak, peak + T log(2 n)]`."""
+    from types import SimpleNamespace
+
+    d = np.arange(0.0, 40.0 + 1e-9, 0.5)
+    n = d.size
+    q0 = np.full(8, 60e3)
+    slope = np.linspace(-400.0, 500.0, 8)  # N/m, every wheel its own
+    Q = q0 - slope * (d[:, None] - d[0])
+    cum = np.concatenate([np.zeros((1, 8)), np.cumsum(0.5 * (Q[1:] + Q[:-1]) * 0.5, axis=0)])
+    traj = SimpleNamespace(
+        distance=jnp.asarray(d),
+        Q=jnp.asarray(Q),
+        Y=jnp.zeros((n, 8)),
+        Q0=jnp.asarray(q0),
+        cumulative_Q=jnp.asarray(cum),
+        cumulative_flange_climb=jnp.zeros((n, 8)),
+        distance_reached=jnp.asarray(d[-1]),
+        ok=jnp.asarray(True),
+        wheelset_offset=jnp.asarray([9.0, 6.0, -6.0, -9.0]),
+        car_roll=jnp.zeros(n),
+        car_lateral_acceleration=jnp.zeros(n),
+        result=jnp.asarray(0),
+        num_steps=jnp.asarray(100),
+    )
+    T = 1e-3
+    rm = m.run_metrics(traj, window=2.0, temperature=T)
+    inside = (d >= d[0] + 1.0) & (d <= d[-1] - 1.0)
+    dq = (q0 - Q) / q0
+    want = np.stack([0.5 * (dq[:, a] + dq[:, b]) for a, b in m.WINDWARD_WHEELS], axis=-1)
+    gears = np.asarray(rm.running_gear_unloading)
+    np.testing.assert_allclose(gears[inside], want[inside], rtol=0, atol=1e-12)
+    assert m.WINDWARD_WHEELS == ((1, 3), (5, 7))
+    peak = float(rm.peak_running_gear_unloading)
+    assert peak == np.max(gears)
+    i, g = np.unravel_index(np.argmax(gears), gears.shape)
+    assert int(rm.peak_running_gear) == g == 1  # the steepest unloading slopes are ws3R, ws4R
+    assert float(rm.peak_running_gear_at) == d[i]
+    assert peak <= float(rm.smooth_peak_running_gear_unloading) <= peak + T * np.log(2 * n)

@@ -229,3 +229,50 @@ def test_a_gust_off_the_run_and_a_gust_without_amplitude_are_refused(layout, gus
         cw.run(gust_spec, p)
     with pytest.raises(ValueError, match="scenario = 'sudden' on a TrackLayout"):
         cw.RunSpec.on_track(layout, min_speed=V, scenario="sudden")
+
+
+def test_a_gust_at_a_time_peaks_then_at_every_speed(layout):
+    """`GustShape(time=t_p)` (the CWC's gust): the rise over the mean is the amplitude at
+    `t_p` on the run's clock whatever the speed (the position-anchored gust peaks at
+    `(position − start)/V` instead), and `exp(−(sqrt(s² + w²) − w)/τ)` of it at `s = 3 τ`
+    from the peak (the hat's formula with its cusp rounded over the tip width w)."""
+    tau, t_p, amp, w = 0.5, 1.5, 6.0, 0.05
+    timed = GustShape("chinese_hat", time=t_p, time_constant=tau, tip_width=w)
+    placed = GustShape("chinese_hat", position=230.0, time_constant=tau, tip_width=w)
+    base = cw.wind.UniformWind(U)
+    for v in (20.0, V):
+        at = cw.pipeline.gust_wind(base, timed, amp, v, 10.0)
+        rise = [float(at.velocity(0.0, t)) - U for t in (t_p, t_p + 3 * tau)]
+        far = amp * np.exp(-(np.hypot(3 * tau, w) - w) / tau)
+        np.testing.assert_allclose(rise, [amp, far], rtol=1e-12)
+        there = cw.pipeline.gust_wind(base, placed, amp, v, 10.0)
+        peak = float(there.velocity(0.0, (230.0 - 10.0) / v)) - U
+        assert peak == pytest.approx(amp, rel=1e-12)
+    with pytest.raises(ValueError, match="exactly one of them"):
+        GustShape("chinese_hat", position=230.0, time=1.0)
+    with pytest.raises(ValueError, match="exactly one of them"):
+        GustShape("chinese_hat")
+    late = GustShape("chinese_hat", time=100.0)
+    with pytest.raises(
+        ValueError, match=r"gust time = 100.0 s is outside the allowed range \[0, 6.21868\] s"
+    ):
+        cw.RunSpec.on_track(layout, min_speed=V, scenario="gust", gust=late)
+
+
+def test_no_onset_means_the_wind_blows_from_the_start_and_a_time_window(layout):
+    """`TrackLayout(onset=None)`: the exposed wind is the mean wind everywhere, also behind
+    the run start (an onset at 40 m fades it to 0 there); `RunSpec(averaging_time=τ_a)`:
+    the metrics' moving average spans `τ_a V` metres, else `layout.window`."""
+    free = TrackLayout.from_track(_segments_track(), onset=None)
+    p = cw.RunParams.on_track(free, speed=V, mean_wind=U)
+    spec = cw.RunSpec.on_track(free, min_speed=V, wind="steady", averaging_time=0.5)
+    faded = cw.RunSpec.on_track(layout, min_speed=V, wind="steady")
+    x = jnp.asarray([0.0, 20.0, 100.0])
+    np.testing.assert_array_equal(np.asarray(exposed_wind(spec, p, None).velocity(x, 1.0)), U)
+    assert float(exposed_wind(faded, p, None).velocity(x[1], 1.0)) == 0.0
+    assert spec.window(V) == pytest.approx(0.5 * V) and faded.window(V) == layout.window
+    assert free.attrs()["layout_onset"] == "none"
+    with pytest.raises(
+        ValueError, match=r"averaging_time = 0.0 s is outside the allowed range \(0, 10\] s"
+    ):
+        cw.RunSpec.on_track(free, min_speed=V, averaging_time=0.0)

@@ -51,7 +51,11 @@ def check_coverage(spec: RunSpec, params: RunParams, field: WindField, source="w
     """A `ValueError` naming `source`, the distance or time and what the run needs, unless
     `field` covers the run of `spec` at `params.speed` (module docstring)."""
     speed = float(np.asarray(params.speed))
-    need_from, need_to = float(spec.layout.onset), spec.end + 0.5 * spec.car_length
+    onset = spec.layout.onset
+    # without an onset the wind blows from the car's rear end at the start
+    rear = spec.nose_start - spec.car_length
+    need_from = max(0.0, rear) if onset is None else float(onset)
+    need_to = spec.end + 0.5 * spec.car_length
     need_time = (spec.end - spec.start) / speed
     x = np.asarray(field.positions, float)
     t = np.asarray(field.times, float)

@@ -28,5 +28,7 @@ from ._exceedance_statistics import (
     smooth_exceedance_probability as smooth_exceedance_probability,
 )
 from ._exceedance_statistics import threshold_tag as threshold_tag
+from ._run import WINDWARD_WHEELS as WINDWARD_WHEELS
 from ._run import RunMetrics as RunMetrics
 from ._run import run_metrics as run_metrics
+from ._run import running_gear_unloading as running_gear_unloading

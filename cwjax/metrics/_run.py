@@ -29,7 +29,7 @@ from ._derailment import (
     window_mean,
 )
 
-__all__ = ["RunMetrics", "run_metrics"]
+__all__ = ["RunMetrics", "run_metrics", "running_gear_unloading", "WINDWARD_WHEELS"]
 
 
 class RunMetrics(eqx.Module):
@@ -49,6 +49,13 @@ class RunMetrics(eqx.Module):
       `peak_flange_climb_wheel`, `peak_flange_climb_at` [m].
     - `smooth_peak_unloading_ratio`, `smooth_peak_flange_climb_ratio` [-]: log-sum-exp
       peaks at the run's temperature (the quantities to differentiate).
+    - `running_gear_unloading` (n, 2) [-]: per running gear the mean ΔQ/Q of its two
+      windward wheels (`WINDWARD_WHEELS`: the right-hand wheels, on which a wind blowing
+      towards +y — every wind angle in (0, π) — unloads; the customary EN 14067-6 form of
+      the characteristic-wind-curve criterion, docs/cwc.md), after the same moving average;
+      `peak_running_gear_unloading` [-] over both gears, `peak_running_gear` (0 = leading),
+      `peak_running_gear_at` [m] (body-centre position), and its smooth peak
+      `smooth_peak_running_gear_unloading` (log-sum-exp over samples and both gears).
     - `ok` bool, `result` int (solver outcome, 0 = success; `cwjax.solve.failure_report`),
       `distance_reached` [m], `num_steps` int.
 
@@ -75,10 +82,27 @@ class RunMetrics(eqx.Module):
     peak_flange_climb_at: Float[Array, "*b"]
     smooth_peak_unloading_ratio: Float[Array, "*b"]
     smooth_peak_flange_climb_ratio: Float[Array, "*b"]
+    running_gear_unloading: Float[Array, "*b n 2"]
+    peak_running_gear_unloading: Float[Array, "*b"]
+    peak_running_gear: Int[Array, "*b"]
+    peak_running_gear_at: Float[Array, "*b"]
+    smooth_peak_running_gear_unloading: Float[Array, "*b"]
     ok: Bool[Array, "*b"]
     result: Int[Array, "*b"]
     distance_reached: Float[Array, "*b"]
     num_steps: Int[Array, "*b"]
+
+
+#: The windward (right-hand) wheels of running gear 1 (ws1 R, ws2 R) and 2 (ws3 R, ws4 R),
+#: 0-based wheel indices in ws1 L, ws1 R, …, ws4 R order.
+WINDWARD_WHEELS = ((1, 3), (5, 7))
+
+
+def running_gear_unloading(unloading):
+    """Per running gear the mean of its windward wheels' `unloading` (..., 8) → (..., 2)
+    (`WINDWARD_WHEELS`)."""
+    u = jnp.asarray(unloading)
+    return jnp.stack([0.5 * (u[..., a] + u[..., b]) for a, b in WINDWARD_WHEELS], axis=-1)
 
 
 def _argmax2(x, valid):
@@ -110,6 +134,8 @@ def run_metrics(traj, window: float = 2.0, temperature: float = 0.01) -> RunMetr
     p_dq, i_dq, w_dq = _argmax2(dq, valid)
     p_yq, i_yq, w_yq = _argmax2(yq, valid)
     full = exceedance_length(dq, d, UNLOADING_LIMIT - UNLOADING_TOLERANCE)
+    gear = running_gear_unloading(dq)
+    p_gear, i_gear, g_gear = _argmax2(gear, valid)
     nan = jnp.nan
     return RunMetrics(
         distance=d,
@@ -131,6 +157,11 @@ def run_metrics(traj, window: float = 2.0, temperature: float = 0.01) -> RunMetr
         peak_flange_climb_at=d[i_yq] + offsets[w_yq],
         smooth_peak_unloading_ratio=smooth_peak(dq.reshape(-1), temperature),
         smooth_peak_flange_climb_ratio=smooth_peak(yq.reshape(-1), temperature),
+        running_gear_unloading=jnp.where(valid[:, None], gear, nan),
+        peak_running_gear_unloading=p_gear,
+        peak_running_gear=g_gear,
+        peak_running_gear_at=d[i_gear],
+        smooth_peak_running_gear_unloading=smooth_peak(gear.reshape(-1), temperature),
         ok=traj.ok,
         result=traj.result,
         distance_reached=traj.distance_reached,

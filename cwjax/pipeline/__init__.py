@@ -4,20 +4,22 @@ results are reduced" (docs/architecture.md). The studies' study-independent buil
 live here too: the paper's scenarios and their winds/loads (`Scenario`, `study_field`, …),
 the compiled per-run unit of the sweeps (`run_one`, `sweep`), one turbulent realisation of
 the risk study as a function of its key (`RiskProblem`, `realisation_peaks`, …), the CWC's
-run layout, criterion, loads and settings, and the sensitivity study's `SensitivityPoint`."""
+runs on the pipeline (`CWCRuns`: one `RunSpec` per wind model; `criterion`: `jax.jvp` of
+`run` along the mean wind) and settings, and the sensitivity study's `SensitivityPoint`."""
 
 from ..solve import step_budget as step_budget
 from . import _sensitivity_point as _sp
-from ._cwc_criterion import CWCLayout as CWCLayout
-from ._cwc_criterion import criterion_function as criterion_function
-from ._cwc_criterion import cwc_layout as cwc_layout
-from ._cwc_criterion import quasi_static_peak as quasi_static_peak
-from ._cwc_criterion import running_gear_unloading as running_gear_unloading
-from ._cwc_loads import cwc_turbulence as cwc_turbulence
-from ._cwc_loads import hat_loads as hat_loads
-from ._cwc_loads import peak_yaw as peak_yaw
-from ._cwc_loads import turbulence_key as turbulence_key
-from ._cwc_loads import turbulent_loads as turbulent_loads
+from ._cwc_runs import CWC_WIND_MODELS as CWC_WIND_MODELS
+from ._cwc_runs import CWCRuns as CWCRuns
+from ._cwc_runs import at_wind as at_wind
+from ._cwc_runs import criterion as criterion
+from ._cwc_runs import cwc_loads as cwc_loads
+from ._cwc_runs import cwc_loads_jvp as cwc_loads_jvp
+from ._cwc_runs import cwc_runs as cwc_runs
+from ._cwc_runs import output_distance as output_distance
+from ._cwc_runs import peak_yaw as peak_yaw
+from ._cwc_runs import quasi_static_peak as quasi_static_peak
+from ._cwc_runs import turbulence_key as turbulence_key
 from ._cwc_settings import CWCSettings as CWCSettings
 from ._cwc_settings import kaimal_turbulence_intensity as kaimal_turbulence_intensity
 from ._gust import GUSTS as GUSTS
@@ -58,6 +60,7 @@ from ._steps import aero_loads as aero_loads
 from ._steps import exposed_wind as exposed_wind
 from ._steps import layout_track as layout_track
 from ._steps import run_track as run_track
+from ._steps import seen_wind as seen_wind
 from ._steps import wind_factors as wind_factors
 from ._steps import wind_field as wind_field
 from ._sweep import SweepSettings as SweepSettings

@@ -10,8 +10,10 @@ The gusts are `cwjax.wind`'s, as felt along the train's path (uniform along the 
 - `"cosine"`: `cwjax.wind.CosineGust`, `(ΔU/2)(1 − cos(2π (t − t_0)/T))` over `T`, peak at
   mid-gust (docs/method.md §6).
 `t_p` is when the car-body centre passes `position` at the run's speed V: `t_p = (position −
-start)/V` on the run's clock (the centre is at `start` at `t = 0`); a cosine gust given by
-its `length` [m] along the track lasts `T = length / V`.
+start)/V` on the run's clock (the centre is at `start` at `t = 0`), or a fixed `time` [s]
+after the run start at every speed (the characteristic-wind-curve study's gust, which
+peaks `3 τ` after the start whatever the train speed); a cosine gust given by its `length`
+[m] along the track lasts `T = length / V`.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from __future__ import annotations
 import equinox as eqx
 import jax.numpy as jnp
 
-from .._checks import check_positive
+from .._checks import check_positive, check_range
 from ..wind import AbstractWind, ChineseHatGust, CosineGust
 
 __all__ = ["GUSTS", "GustShape", "GustOn", "gust_wind"]
@@ -33,7 +35,9 @@ class GustShape(eqx.Module):
 
     **Fields**
     - `model` `"chinese_hat"` | `"cosine"` (`GUSTS`).
-    - `position` [m]: track position of the car-body centre when the gust peaks.
+    - `position` [m]: track position of the car-body centre when the gust peaks; or `time`
+      [s] ≥ 0: when it peaks on the run's clock (`t = 0` at the run start), at every speed.
+      Exactly one of the two.
     - `time_constant` τ [s] > 0 and `tip_width` w [s] > 0: the Chinese hat's decay time and
       the rounding of its cusp (`cwjax.wind.ChineseHatGust`; defaults 1.0 s, 0.05 s).
     - `duration` T [s] or `length` [m] (one of them, for `"cosine"`): how long the gust
@@ -41,15 +45,24 @@ class GustShape(eqx.Module):
     """
 
     model: str = eqx.field(static=True)
-    position: float = eqx.field(static=True)
+    position: float | None = eqx.field(static=True, default=None)
     time_constant: float = eqx.field(static=True, default=1.0)
     tip_width: float = eqx.field(static=True, default=0.05)
     duration: float | None = eqx.field(static=True, default=None)
     length: float | None = eqx.field(static=True, default=None)
+    time: float | None = eqx.field(static=True, default=None)
 
     def __check_init__(self):
         if self.model not in GUSTS:
             raise ValueError(f"gust model = {self.model!r}; allowed: {', '.join(GUSTS)}")
+        if (self.position is None) == (self.time is None):
+            raise ValueError(
+                f"gust position = {self.position!r} m, time = {self.time!r} s; allowed: "
+                "exactly one of them (where the car-body centre is, or when on the run's "
+                "clock, at the gust's peak)"
+            )
+        if self.time is not None:
+            check_range("gust time", self.time, "s", low=0.0, high=1e4)
         check_positive("gust time_constant", self.time_constant, "s")
         check_positive("gust tip_width", self.tip_width, "s")
         if self.model == "cosine":
@@ -96,7 +109,10 @@ def gust_wind(wind: AbstractWind, shape: GustShape, amplitude, speed, start) -> 
     """`wind` with the gust of `shape` and `amplitude` ΔU [m/s] (peak minus mean) for a car
     centre at `start` [m] at `t = 0` running at `speed` V [m/s] (module docstring)."""
     speed = jnp.asarray(speed, dtype=float)
-    peak_time = (shape.position - start) / speed
+    if shape.time is not None:
+        peak_time = jnp.asarray(shape.time, dtype=float)
+    else:
+        peak_time = (shape.position - start) / speed
     if shape.model == "chinese_hat":
         gust = ChineseHatGust(
             mean_speed=0.0,

@@ -52,8 +52,8 @@ class RunParams(eqx.Module):
     """Array leaves of a run (SI; a leading batch axis on every leaf for a stacked batch).
 
     **Fields**
-    - `mean_wind` U [m/s] ≥ 0: mean cross wind at the reference height (0: no wind, and no
-      turbulence — the Kaimal turbulence scales with U).
+    - `mean_wind` U [m/s] in [0, 100]: mean cross wind at the reference height (0: no
+      wind, and no turbulence — the Kaimal turbulence scales with U).
     - `twist_slope` [m/m]: signed slope `1/N` of the first twist fault (the second is
       `RunSpec.twist_pattern[1]` times it: `−1/N` for the constant-wind pair, 0 for the
       single fault of a sudden-wind run).
@@ -65,7 +65,7 @@ class RunParams(eqx.Module):
     - `key` (2,) float64: raw key data of the turbulence realisation (module docstring).
     - `wind_angle` θ [rad] in [0, π]: the mean wind's angle to the track (π/2, the paper's
       cross wind, by default; 0 = from straight ahead; `cwjax.wind.WindSeen`).
-    - `gust_amplitude` ΔU [m/s] in [0, 60], or `None` (no leaf): the gust's peak above the
+    - `gust_amplitude` ΔU [m/s] in [0, 100], or `None` (no leaf): the gust's peak above the
       mean wind, for a spec of scenario `"gust"` (`RunSpec.gust` holds its shape).
 
     On a `TrackLayout` spec (the user's own track) `radius` and `cant_deficiency` are not
@@ -88,7 +88,9 @@ class RunParams(eqx.Module):
         leaves = (self.mean_wind, self.twist_slope, self.speed, self.cant_deficiency)
         if not is_concrete((*leaves, self.radius)):
             return
-        check_range("mean_wind", np.asarray(self.mean_wind), "m/s", low=0.0, high=60.0)
+        # 100 m/s: the CWC's root search at oblique angles (`CWCSettings.wind_max` ≤ 100);
+        # the studies' own inputs stop at 60 m/s
+        check_range("mean_wind", np.asarray(self.mean_wind), "m/s", low=0.0, high=100.0)
         check_range("twist_slope", np.asarray(self.twist_slope), "m/m", low=-0.1, high=0.1)
         check_range(
             "speed", np.asarray(self.speed), "m/s", low=0.0, high=150.0, low_inclusive=False
@@ -98,7 +100,7 @@ class RunParams(eqx.Module):
         if is_concrete(self.wind_angle):
             check_range("wind_angle", np.asarray(self.wind_angle), "rad", low=0.0, high=math.pi)
         if self.gust_amplitude is not None and is_concrete(self.gust_amplitude):
-            check_range("gust_amplitude", np.asarray(self.gust_amplitude), "m/s", low=0, high=60)
+            check_range("gust_amplitude", np.asarray(self.gust_amplitude), "m/s", low=0, high=100)
         if self.key.shape[-1:] != (2,):
             raise ValueError(
                 f"key has shape {self.key.shape}; allowed: (..., 2), the raw key data "

@@ -47,7 +47,7 @@ def check_run(spec: RunSpec, params: RunParams) -> None:
     if spec.scenario == "gust" and params.gust_amplitude is None:
         raise ValueError(
             "gust_amplitude = None for a spec of scenario 'gust'; allowed: the gust's peak "
-            "above the mean wind [m/s] in [0, 60] (RunParams.replace(gust_amplitude=...))"
+            "above the mean wind [m/s] in [0, 100] (RunParams.replace(gust_amplitude=...))"
         )
     paper = not isinstance(spec.layout, TrackLayout)
     if paper and is_concrete((params.speed, params.radius, params.cant_deficiency)):
@@ -90,7 +90,7 @@ def _solve(spec: RunSpec, params: RunParams, loads, irregularities=None) -> RunM
         loads,
         params.speed,
         spec.config,
-        spec.layout.window,
+        spec.window(params.speed),
         spec.temperature,
     )
 

@@ -100,6 +100,9 @@ class RunSpec(eqx.Module):
       output spacing, adjoint.
     - `temperature` [-]: of the smooth peaks in `RunMetrics` (0.01).
     - `gust` (`GustShape`, scenario `"gust"` only, else `None`): the gust's static shape.
+    - `averaging_time` [s] or `None`: the moving average of `RunMetrics` spans
+      `averaging_time · V` metres (an average in time, e.g. 0.5 s), instead of
+      `layout.window` metres (`None`, the paper's 2 m); see `window`.
     """
 
     layout: PaperLayout = eqx.field(static=True)
@@ -117,6 +120,7 @@ class RunSpec(eqx.Module):
     config: SimulationConfig = eqx.field(static=True)
     temperature: float = eqx.field(static=True, default=0.01)
     gust: GustShape | None = eqx.field(static=True, default=None)
+    averaging_time: float | None = eqx.field(static=True, default=None)
 
     def __check_init__(self):
         if self.scenario not in SCENARIOS:
@@ -131,16 +135,26 @@ class RunSpec(eqx.Module):
                 "scenario = 'sudden' on a TrackLayout; allowed: constant, gust (the shelter "
                 "exit is placed by the paper layout's sudden_twist_at)"
             )
-        if self.gust is not None and not self.start <= self.gust.position <= self.end:
+        if (
+            self.gust is not None
+            and self.gust.position is not None
+            and not self.start <= self.gust.position <= self.end
+        ):
             raise ValueError(
                 f"gust position = {self.gust.position:g} m is outside the allowed range "
                 f"[{self.start:g}, {self.end:g}] m (the car-body centre's run)"
             )
+        if self.gust is not None and self.gust.time is not None:
+            check_range("gust time", self.gust.time, "s", low=0.0, high=self.max_duration)
         if self.wind not in WINDS:
             raise ValueError(f"wind = {self.wind!r}; allowed: {', '.join(WINDS)}")
         if self.direction not in ("left", "right"):
             raise ValueError(f"direction = {self.direction!r}; allowed: left, right")
         check_range("temperature", self.temperature, "", low=0.0, low_inclusive=False, high=1.0)
+        if self.averaging_time is not None:
+            check_range(
+                "averaging_time", self.averaging_time, "s", low=0.0, low_inclusive=False, high=10.0
+            )
 
     @classmethod
     def paper(
@@ -211,6 +225,7 @@ class RunSpec(eqx.Module):
         coefficients=None,
         temperature: float = 0.01,
         gust: GustShape | None = None,
+        averaging_time: float | None = None,
         **solver_options,
     ) -> RunSpec:
         """The spec of a run on the user's own track (`TrackLayout`, docs/track.md).
@@ -220,7 +235,8 @@ class RunSpec(eqx.Module):
         - `min_speed` [m/s]: the slowest speed the spec serves (the load and field grids
           cover the run at that speed; every faster run shares the compiled function).
         - `scenario` `"constant"` | `"gust"` (with `gust`), `wind`, `vehicle`,
-          `coefficients`, `temperature`, `solver_options`: as in `RunSpec.paper`.
+          `coefficients`, `temperature`, `solver_options`: as in `RunSpec.paper`;
+          `averaging_time` [s]: see the class docstring.
 
         The twist faults must lie ahead of the leading wheelset at the start (the car
         starts on untwisted track): a `ValueError` names the fault and the allowed range.
@@ -257,6 +273,7 @@ class RunSpec(eqx.Module):
             wind=wind,
             temperature=temperature,
             gust=gust,
+            averaging_time=averaging_time,
             **solver_options,
         )
 
@@ -271,6 +288,7 @@ class RunSpec(eqx.Module):
         wind: str = "turbulent",
         temperature: float = 0.01,
         gust: GustShape | None = None,
+        averaging_time: float | None = None,
         **solver_options,
     ) -> RunSpec:
         """The spec of a run on `layout` with the grids of `timing` (a `RunTiming`, or
@@ -304,6 +322,7 @@ class RunSpec(eqx.Module):
             config=config,
             temperature=float(temperature),
             gust=gust,
+            averaging_time=None if averaging_time is None else float(averaging_time),
         )
 
     # ----- derived grids (concrete NumPy) -----------------------------------------------
@@ -311,6 +330,13 @@ class RunSpec(eqx.Module):
     def load_times(self) -> np.ndarray:
         """(n_t,) [s] the time grid of the aerodynamic loads (clock 0 at the run start)."""
         return np.arange(self.n_load_times) * self.layout.loads_dt
+
+    def window(self, speed):
+        """Length [m] of the moving average of `RunMetrics` at train `speed` V [m/s] (traced
+        or concrete): `averaging_time · V`, or `layout.window` without an averaging time."""
+        if self.averaging_time is None:
+            return self.layout.window
+        return self.averaging_time * speed
 
     @property
     def nose_start(self) -> float:

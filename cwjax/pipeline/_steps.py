@@ -16,8 +16,8 @@ field between the runs at a mean wind) and inside `jit`/`vmap`/`grad` (the compo
   U = 1 m/s and masked, so that the trace never divides by a zero mean wind (the derivative
   at U = 0 is then 0 from the field, one-sided from above in reality).
 - `aero_loads`: the wind seen by the moving car at `spec.stations` (faded in from the
-  onset — with a gust on it for the `"gust"` scenario —, or released at the shelter exit)
-  turned into `AeroLoads` by
+  onset — with a gust on it for the `"gust"` scenario —, or released at the shelter exit;
+  `seen_wind`) turned into `AeroLoads` by
   `cwjax.aero.unsteady_loads` on `spec.load_times`.
 """
 
@@ -35,6 +35,7 @@ from ..wind import (
     SpectralFactors,
     UniformWind,
     WindField,
+    WindSeen,
     WithOnset,
     seen_by_train,
     simulate_field,
@@ -53,6 +54,7 @@ __all__ = [
     "wind_factors",
     "wind_field",
     "exposed_wind",
+    "seen_wind",
     "aero_loads",
 ]
 
@@ -141,9 +143,9 @@ def wind_field(spec: RunSpec, p: RunParams, factors=None) -> WindField | None:
 
 def exposed_wind(spec: RunSpec, p: RunParams, field):
     """The wind of the run as an `AbstractWind`: `field` (or the steady mean wind) faded in
-    from the onset (constant; plus the gust of `spec.gust` with amplitude
-    `p.gust_amplitude` for `"gust"`, `cwjax.pipeline.gust_wind`) or released at the shelter
-    exit (sudden)."""
+    from the onset (not faded on a `TrackLayout` with `onset = None`; constant, plus the
+    gust of `spec.gust` with amplitude `p.gust_amplitude` for `"gust"`,
+    `cwjax.pipeline.gust_wind`) or released at the shelter exit (sudden)."""
     if field is None and spec.wind == "turbulent":
         # a turbulent run without a field is a calm one (the study skips the field at U = 0)
         if not (is_concrete(p.mean_wind) and np.all(np.asarray(p.mean_wind) == 0.0)):
@@ -158,16 +160,19 @@ def exposed_wind(spec: RunSpec, p: RunParams, field):
         base = field
     if spec.scenario == "sudden":
         return ShelterExit(base, spec.shelter_end, spec.layout.shelter_transition)
-    faded = WithOnset(base, spec.layout.onset, spec.layout.onset_length)
+    lay = spec.layout
+    faded = base if lay.onset is None else WithOnset(base, lay.onset, lay.onset_length)
     if spec.scenario == "gust":
         return gust_wind(faded, spec.gust, p.gust_amplitude, p.speed, spec.start)
     return faded
 
 
-def aero_loads(spec: RunSpec, p: RunParams, field) -> AeroLoads:
-    """`AeroLoads` of the run on `spec.load_times` (clock 0 at the run start; the car's
-    front end at `spec.nose_start + V t`), from `field` (`wind_field`'s result)."""
-    seen = seen_by_train(
+def seen_wind(spec: RunSpec, p: RunParams, field) -> WindSeen:
+    """The wind the moving car sees at `spec.stations` on `spec.load_times` (clock 0 at the
+    run start; the car's front end at `spec.nose_start + V t`), from `field`
+    (`wind_field`'s result): the relative wind speed and yaw angle `aero_loads` turns into
+    loads (`cwjax.wind.seen_by_train`)."""
+    return seen_by_train(
         exposed_wind(spec, p, field),
         p.speed,
         spec.nose_start,
@@ -179,4 +184,9 @@ def aero_loads(spec: RunSpec, p: RunParams, field) -> AeroLoads:
         # covers the last 20 m: both by design (docs/method.md §2)
         beyond_field="hold",
     )
-    return unsteady_loads(p.coefficients, seen)
+
+
+def aero_loads(spec: RunSpec, p: RunParams, field) -> AeroLoads:
+    """`AeroLoads` of the run on `spec.load_times`, from `field` (`wind_field`'s result):
+    `seen_wind` through `cwjax.aero.unsteady_loads`."""
+    return unsteady_loads(p.coefficients, seen_wind(spec, p, field))

@@ -46,7 +46,9 @@ class TrackLayout(eqx.Module):
       `twist_recoveries` (tuples of k values, increasing positions, not overlapping) and
       `twist_blend`: the twist faults (`cwjax.track.TwistFaults`); k may be 0.
     - `onset` (0), `onset_length` (50): the wind is faded in over `[onset, onset +
-      onset_length]` (`cwjax.wind.WithOnset`).
+      onset_length]` (`cwjax.wind.WithOnset`); `onset = None`: no fade, the wind blows
+      over the whole track from the start (a run that starts in equilibrium under the
+      wind's loads, e.g. the characteristic-wind-curve study's, with `load_ramp = 0`).
     - `wind_spacing`, `wind_dt`, `max_frequency`, `loads_dt`, `stations`, `output_spacing`,
       `window`, `end_margin`: as `PaperLayout`'s fields, with its defaults.
 
@@ -66,7 +68,7 @@ class TrackLayout(eqx.Module):
     twist_dwells: tuple[float, ...] = eqx.field(static=True, default=())
     twist_recoveries: tuple[float, ...] = eqx.field(static=True, default=())
     twist_blend: float = eqx.field(static=True, default=_paper_default("twist_blend"))
-    onset: float = eqx.field(static=True, default=0.0)
+    onset: float | None = eqx.field(static=True, default=0.0)
     onset_length: float = eqx.field(static=True, default=_paper_default("onset_length"))
     wind_spacing: float = eqx.field(static=True, default=_paper_default("wind_spacing"))
     wind_dt: float = eqx.field(static=True, default=_paper_default("wind_dt"))
@@ -111,8 +113,9 @@ class TrackLayout(eqx.Module):
                 low=0.0 if i == 0 else ends[i - 1],
                 high=self.length - (ends[i] - self.twist_positions[i]),
             )
-        check_nonnegative("onset", self.onset, "m")
-        check_range("onset_length", self.onset_length, "m", low=1.0, high=self.length)
+        if self.onset is not None:
+            check_nonnegative("onset", self.onset, "m")
+            check_range("onset_length", self.onset_length, "m", low=1.0, high=self.length)
         check_range("wind_spacing", self.wind_spacing, "m", low=1.0, high=self.length)
         check_nonnegative("end_margin", self.end_margin, "m")
         check_range("wind_dt", self.wind_dt, "s", low=1e-3, high=1.0 / (2 * self.max_frequency))
@@ -210,12 +213,10 @@ class TrackLayout(eqx.Module):
         )
 
     def attrs(self) -> dict:
-        """The layout as `{"layout_<field>": value}` for output attrs (tuples as lists)."""
-        return {
-            f"layout_{f.name}": (
-                list(getattr(self, f.name))
-                if isinstance(getattr(self, f.name), tuple)
-                else getattr(self, f.name)
-            )
-            for f in dataclasses.fields(self)
-        }
+        """The layout as `{"layout_<field>": value}` for output attrs (tuples as lists, no
+        onset as the string `"none"`: NetCDF attributes have no null)."""
+
+        def value(v):
+            return list(v) if isinstance(v, tuple) else "none" if v is None else v
+
+        return {f"layout_{f.name}": value(getattr(self, f.name)) for f in dataclasses.fields(self)}

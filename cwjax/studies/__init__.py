@@ -22,7 +22,7 @@ from ..pipeline import RunTiming as RunTiming
 from ..pipeline import Scenario as Scenario
 from ..pipeline import SensitivityPoint as SensitivityPoint
 from ..pipeline import SweepSettings as SweepSettings
-from ..pipeline import cwc_layout as cwc_layout
+from ..pipeline import cwc_runs as cwc_runs
 from ..pipeline import derailment_metrics as derailment_metrics
 from ..pipeline import kaimal_turbulence_intensity as kaimal_turbulence_intensity
 from ..pipeline import paper_scenarios as paper_scenarios

@@ -14,21 +14,26 @@ function of the wind angle to the track; docs/cwc.md, "Wind angles"):
   `window_s` in time), and its peak over the run and over both running gears equal to
   `threshold` = 0.9. For the root finding the peak is the log-sum-exp smooth peak with
   temperature `T = 1e-3` (`peak ≤ smooth ≤ peak + T log n`; the hard peak at U* is reported).
-- **winds**: the Chinese-hat extreme gust on the mean wind (`ChineseHatGust`, uniform along
-  the track, peak `U (1 + g I)` at `t_peak = rise · τ`; every constant an assumption, see
-  `CWCSettings`), or the turbulent field of the study machinery (Kaimal/Davenport, Deodatis;
-  `cwjax.wind.simulate_field`, the `PaperLayout` grid) for a fixed seed, whose phases do not
-  depend on U, so the (deterministic, for that seed) peak is a smooth function of U.
-- **dynamic** (`method="dynamic"`): `cwjax.simulate` on straight level track, started in
-  equilibrium under the loads at `t = 0` (no load ramp); Newton on U with the derivative of
-  the smooth peak from `jax.jvp` through loads, solve and metrics, safeguarded by a bracket
-  (bisection when Newton leaves the bracket or fails to halve the residual).
-- **quasi-static** (`method="quasi-static"`): the same load history fed sample by sample to
-  the NumPy three-mass model (`cwjax.vehicle._quasistatic`), same averaging and peak;
-  bracket search + Illinois (no derivative needed).
+- **winds**: the Chinese-hat extreme gust on the mean wind (`GustShape("chinese_hat",
+  time=rise·τ)`, uniform along the track, peak `U (1 + g I)` at `t_peak = rise · τ` at
+  every train speed; every constant an assumption, see `CWCSettings`), or the pipeline's
+  turbulent field (Kaimal/Davenport, Deodatis; `cwjax.pipeline.wind_field`) for a fixed
+  seed, whose phases do not depend on U, so the (deterministic, for that seed) peak is a
+  smooth function of U.
+- **dynamic** (`method="dynamic"`): each evaluation is `cwjax.run(spec, params)` of the
+  wind model's `RunSpec` (`cwjax.pipeline.cwc_runs`: straight level track, the wind on from
+  the start, started in equilibrium under the loads at `t = 0`, no load ramp); Newton on U
+  with the derivative of the smooth peak from `jax.jvp` of the run along U
+  (`cwjax.pipeline.criterion`), safeguarded by a bracket (bisection when Newton leaves the
+  bracket or fails to halve the residual).
+- **quasi-static** (`method="quasi-static"`): the run's load history
+  (`cwjax.pipeline.cwc_loads`) fed sample by sample to the NumPy three-mass model
+  (`cwjax.vehicle.quasi_static_response`), same averaging and peak; bracket search +
+  Illinois (no derivative needed).
 
-Every run of one `cwc_layout` shares one compiled function (the train speed is traced, the
-track and the load time grid are sized for the fastest and slowest speed).
+Every run of one `cwc_runs` shares one compiled program per wind model (the train speed,
+the mean wind and the angle are array leaves; the track and the load time grid are sized
+for the fastest and slowest speed).
 """
 
 from __future__ import annotations
@@ -40,18 +45,17 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from .._units import KMH
+from ..metrics import running_gear_unloading
 from ..parallel import Workers, check_workers, count, enable_compile_cache
 from ..pipeline import (
-    CWCLayout,
+    CWCRuns,
     CWCSettings,
-    criterion_function,
-    cwc_layout,
-    hat_loads,
+    criterion,
+    cwc_loads,
+    cwc_runs,
     kaimal_turbulence_intensity,
     peak_yaw,
     quasi_static_peak,
-    running_gear_unloading,
-    turbulent_loads,
 )
 from ..roots import NoCrossing, bracket_scan, illinois, newton_bracketed
 from ..vehicle import ThreeMassModel
@@ -65,17 +69,14 @@ from ._cwc_angles import (
 
 __all__ = [
     "CWCSettings",
-    "CWCLayout",
+    "CWCRuns",
     "WIND_MODELS",
     "METHODS",
     "CSV_COLUMNS",
     "DETAIL_COLUMNS",
     "kaimal_turbulence_intensity",
-    "cwc_layout",
+    "cwc_runs",
     "running_gear_unloading",
-    "criterion_function",
-    "hat_loads",
-    "turbulent_loads",
     "quasi_static_peak",
     "critical_wind",
     "dynamic_residual",
@@ -104,37 +105,35 @@ DETAIL_FIELDS = (
 DETAIL_COLUMNS = (*CSV_COLUMNS, "seed", *DETAIL_FIELDS)
 
 
-def _loads(layout, u, speed, wind_model, seed, wind_angle):
-    if wind_model == "chinese_hat":
-        return hat_loads(layout, u, speed, wind_angle)
-    return turbulent_loads(layout, u, speed, seed, wind_angle)
+def _check_wind_model(wind_model):
+    if wind_model not in WIND_MODELS:
+        raise ValueError(f"wind_model = {wind_model!r}; allowed: {WIND_MODELS}")
 
 
 def dynamic_residual(
-    layout: CWCLayout,
+    runs: CWCRuns,
     speed,
     wind_model,
-    criterion,
     *,
     seed=None,
     last=None,
     wind_angle=HALF_PI,
 ):
     """`r(U) → (smooth peak − threshold, d/dU)` of the dynamic model at train `speed` [m/s]
-    for a mean wind U [m/s] at `wind_angle` θ [rad] to the track (`criterion` from
-    `criterion_function`); a failed run returns `(inf, nan)`. The last call's `aux` is
-    stored in `last["aux"]` when a dict is given."""
-    if wind_model not in WIND_MODELS:
-        raise ValueError(f"wind_model = {wind_model!r}; allowed: {WIND_MODELS}")
+    for a mean wind U [m/s] at `wind_angle` θ [rad] to the track: `cwjax.pipeline.
+    criterion`, i.e. `jax.jvp` of `cwjax.run(spec, params)` along U; a failed run returns
+    `(inf, nan)`. The last call's `RunMetrics` is stored in `last["metrics"]` when a dict
+    is given."""
+    _check_wind_model(wind_model)
     wind_angle = check_wind_angle("wind_angle", wind_angle)
-    threshold = layout.settings.threshold
+    threshold = runs.settings.threshold
 
     def r(u):
-        loads, tangent = _loads(layout, u, speed, wind_model, seed, wind_angle)
-        value, dvalue, aux = criterion(loads, tangent, speed)
+        params = runs.params(wind_model, speed, u, seed=seed, wind_angle=wind_angle)
+        value, dvalue, m = criterion(runs, wind_model, params)
         if last is not None:
-            last["aux"] = aux
-        if not bool(aux["ok"]):
+            last["metrics"] = m
+        if not bool(m.ok):
             return math.inf, math.nan
         return float(value) - threshold, float(dvalue)
 
@@ -142,13 +141,11 @@ def dynamic_residual(
 
 
 def critical_wind(
-    vehicle,
-    layout: CWCLayout,
+    runs: CWCRuns,
     speed: float,
     wind_model: str,
     method: str,
     *,
-    criterion=None,
     model: ThreeMassModel | None = None,
     initial: float | None = None,
     seed: int | None = None,
@@ -158,36 +155,34 @@ def critical_wind(
     mean wind at `wind_angle` θ [rad] to the track (in (0, π); π/2 = normal to it): the
     wind *speed* along its direction (the train sees `U sin θ` across the track).
 
-    `criterion`: from `criterion_function` (reuse it: one compile); `model`: the oracle's
-    `ThreeMassModel` (default from `vehicle`); `initial`: Newton's starting wind (default:
-    the quasi-static critical wind). **Returns** a dict with `critical_wind_m_s`,
+    `runs`: from `cwc_runs` (reuse it: one compile per wind model); `model`: the oracle's
+    `ThreeMassModel` (default from `runs.vehicle`); `initial`: Newton's starting wind
+    (default: the quasi-static critical wind). **Returns** a dict with `critical_wind_m_s`,
     `converged`, `evaluations`, `newton_steps`, `bisection_steps`, `peak` (hard peak at the
     root, dynamic), `peak_yaw_deg` (largest yaw seen at the root), `history`, `wall_s`.
     """
-    if wind_model not in WIND_MODELS:
-        raise ValueError(f"wind_model = {wind_model!r}; allowed: {WIND_MODELS}")
+    _check_wind_model(wind_model)
     if method not in METHODS:
         raise ValueError(f"method = {method!r}; allowed: {METHODS}")
     wind_angle = check_wind_angle("wind_angle", wind_angle)
-    if not layout.min_speed * (1 - 1e-9) <= speed <= layout.max_speed * (1 + 1e-9):
-        raise ValueError(
-            f"speed = {speed!r} m/s is outside the layout's range "
-            f"[{layout.min_speed:g}, {layout.max_speed:g}] m/s"
-        )
-    s = layout.settings
-    model = model or ThreeMassModel.from_vehicle(vehicle)
+    s = runs.settings
+    # the speed's range (and every other input) is checked here, before any compile
+    runs.params(wind_model, speed, s.wind_min, seed=seed, wind_angle=wind_angle)
+    model = model or ThreeMassModel.from_vehicle(runs.vehicle)
+    spec = runs.spec(wind_model)
 
-    def loads_of(u):
-        return _loads(layout, u, speed, wind_model, seed, wind_angle)
+    def params_at(u):
+        return runs.params(wind_model, speed, u, seed=seed, wind_angle=wind_angle)
 
     def yaw_deg(u):
-        return math.degrees(peak_yaw(layout, u, speed, wind_model, seed, wind_angle))
+        return math.degrees(peak_yaw(runs, wind_model, params_at(u)))
 
     t0 = time.perf_counter()
     if method == "quasi-static" or initial is None:
 
         def g(u):
-            return quasi_static_peak(model, loads_of(u)[0], layout, speed)[0] - s.threshold
+            loads = cwc_loads(runs, wind_model, params_at(u))
+            return quasi_static_peak(model, loads, spec, speed)[0] - s.threshold
 
         a, fa, b, fb, n_scan = bracket_scan(g, s.wind_min, s.wind_max)
         qs = illinois(g, a, b, xtol=s.xtol, ftol=s.ftol, f_lo=fa, f_hi=fb)
@@ -204,11 +199,8 @@ def critical_wind(
                 "wall_s": time.perf_counter() - t0,
             }
         initial = qs.root
-    criterion = criterion or criterion_function(vehicle, layout)
     last = {}
-    f = dynamic_residual(
-        layout, speed, wind_model, criterion, seed=seed, last=last, wind_angle=wind_angle
-    )
+    f = dynamic_residual(runs, speed, wind_model, seed=seed, last=last, wind_angle=wind_angle)
     res = newton_bracketed(
         f,
         initial,
@@ -224,7 +216,7 @@ def critical_wind(
         "evaluations": res.evaluations,
         "newton_steps": res.newton_steps,
         "bisection_steps": res.bisection_steps,
-        "peak": float(last["aux"]["peak"]) if last else math.nan,
+        "peak": float(last["metrics"].peak_running_gear_unloading) if last else math.nan,
         "peak_yaw_deg": yaw_deg(res.root),
         "history": res.history,
         "wall_s": time.perf_counter() - t0,
@@ -253,20 +245,17 @@ def _cwc_unit(payload) -> list:
     `[(method, result), …]`. With `above_max_ok` (several angles), a criterion that stays
     below the threshold up to `wind_max` gives U* = inf instead of an error (the other
     angles still count; the envelope is their minimum)."""
-    vehicle, layout, model, speed, wind, seed, angle, methods, above_max_ok = payload
-    criterion = criterion_function(vehicle, layout) if "dynamic" in methods else None
+    runs, model, speed, wind, seed, angle, methods, above_max_ok = payload
     outs, qs = [], None
     for method in ("quasi-static", "dynamic"):
         if method not in methods:
             continue
         try:
             out = critical_wind(
-                vehicle,
-                layout,
+                runs,
                 speed,
                 wind,
                 method,
-                criterion=criterion,
                 model=model,
                 initial=qs["critical_wind_m_s"] if qs is not None else None,
                 seed=seed,
@@ -329,7 +318,7 @@ def characteristic_wind_curves(
             raise ValueError(f"wind_angles must be distinct and non-empty [rad]; got {angles}")
     speeds = [float(v) * KMH for v in speeds_kmh]
     seeds = [settings.seed] if not seeds else [int(x) for x in seeds]
-    layout = cwc_layout(vehicle, speeds, settings)
+    runs = cwc_runs(vehicle, speeds, settings)
     model = ThreeMassModel.from_vehicle(vehicle)
     methods = tuple(methods)
     units = [
@@ -369,7 +358,7 @@ def characteristic_wind_curves(
         results = pool.map(
             _cwc_unit,
             [
-                (vehicle, layout, model, v, wind, seed, angle, methods, len(angles) > 1)
+                (runs, model, v, wind, seed, angle, methods, len(angles) > 1)
                 for _, v, wind, seed, angle in units
             ],
             [
