@@ -285,3 +285,20 @@ def test_a_diffrax_solver_object_is_the_named_solver(vehicle, track):
     )
     with pytest.raises(ValueError, match=r"solver = 'rk4'; allowed"):
         SimulationConfig(solver="rk4")
+
+
+def test_bosh3_solves_the_same_equations(vehicle, track):
+    """`solver="bosh3"` (Bogacki–Shampine 3(2), docs/performance.md §9) integrates the same
+    right-hand side as Tsit5: at the shared fixed step (5e-4 s, inside its stability
+    interval: h |λ| ≤ 0.62 against 2.5) the wheel loads differ by its truncation error only,
+    measured 1.9e-8 Q0 (3.6e-7 Q0 at 1 ms: the difference falls faster than h³, as a 3rd-
+    order method's must); bound 1e-6 Q0."""
+    import dataclasses
+
+    cfg = dataclasses.replace(CONFIG, solver="bosh3")
+    a = cw.simulate(vehicle, track, SPEED, side_loads(2e4), config=CONFIG)
+    b = cw.simulate(vehicle, track, SPEED, side_loads(2e4), config=cfg)
+    err = float(np.max(np.abs(np.asarray(b.Q) - np.asarray(a.Q))))
+    q0 = float(vehicle.static_wheel_load())
+    print(f"bosh3 vs tsit5 at 0.5 ms: max |dQ| = {err / q0:.2e} Q0")
+    assert err < 1e-6 * q0

@@ -24,7 +24,7 @@ def step_budget(duration: float, steps_per_second: float = 4000.0, constant_step
 
 
 FORMULATIONS = ("reference", "condensed")
-SOLVERS = ("tsit5", "dopri5", "dopri8", "kvaerno5", "kvaerno3")
+SOLVERS = ("tsit5", "dopri5", "dopri8", "bosh3", "kvaerno5", "kvaerno3")
 ADJOINTS = ("recursive", "forward", "direct")
 
 
@@ -33,7 +33,10 @@ class SimulationConfig(eqx.Module):
 
     **Fields**
     - `solver`: `"tsit5"` (default, explicit adaptive Runge–Kutta 5(4)), `"dopri5"`,
-      `"dopri8"`, or the implicit (L-stable ESDIRK) `"kvaerno5"`, `"kvaerno3"`; or any
+      `"dopri8"`, `"bosh3"` (Bogacki–Shampine 3(2): 3 evaluations per step against 6, the
+      larger stability interval per evaluation; at rtol 1e-5 ≈ 1.3× faster than Tsit5 on
+      the stability-limited reference formulation, docs/performance.md §9), or the implicit
+      (L-stable ESDIRK) `"kvaerno5"`, `"kvaerno3"`; or any
       diffrax ODE solver object (`diffrax.Tsit5()`, `diffrax.Kvaerno5(root_finder=…)`:
       what `cwjax.RunSpec.paper(solver=…)` passes on). It must be hashable (it is part of
       the compiled function's key).

@@ -164,6 +164,7 @@ def _solver(name):
         "tsit5": diffrax.Tsit5,
         "dopri5": diffrax.Dopri5,
         "dopri8": diffrax.Dopri8,
+        "bosh3": diffrax.Bosh3,
         "kvaerno5": diffrax.Kvaerno5,
         "kvaerno3": diffrax.Kvaerno3,
     }[name]()
