@@ -61,7 +61,9 @@ def main(argv: list[str]) -> None:
         _run([BIN / "ruff", "check", "."])
         _run([BIN / "ruff", "format", "--check", "."])
         # pytest exits 5 when it collects no test: that is a failure here, as any non-zero.
-        _run([PY, "-m", "pytest", "-n", "2", "--dist", "loadfile", *rest])
+        # Files in the collection order of tests/conftest.py (the slowest first), not
+        # xdist's default order by number of tests per file.
+        _run([PY, "-m", "pytest", "-n", "2", "--dist", "loadfile", "--no-loadscope-reorder", *rest])
 
 
 if __name__ == "__main__":

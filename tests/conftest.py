@@ -11,6 +11,8 @@ removed at the end. `CWJAX_CACHE_DIR=off` turns it off. `CWJAX_WORKERS` defaults
 Diagnostics: with `CWJAX_COMPILE_LOG=DIR` set, every JAX trace/lowering/compile longer than
 0.5 s is appended to `DIR/compiles-<pid>.tsv` (test id, stage, seconds), so the cost of the
 suite's compiles can be attributed per test file (`benchmarks/README.md`, test-suite time).
+
+Order: the slowest files first (`SLOW_FILES_FIRST`), for xdist's `--dist loadfile`.
 """
 
 import os
@@ -64,6 +66,39 @@ if _LOG_DIR:
                 f.write(f"{_current['test']}\t{stage}\t{duration:.2f}\n")
 
     jax.monitoring.register_event_duration_secs_listener(_listener)
+
+
+# The slowest files first, then the rest in collection order (measured 2026-12-22: seconds
+# of one xdist worker, mostly compiles). With `--dist loadfile --no-loadscope-reorder`
+# (dev.py) xdist hands the files to its workers in this order, so the long ones start at
+# once and the many quick files fill in at the end (longest first). xdist's own order is by
+# number of tests per file, which put these few-test files (scale-out, the risk notebook,
+# the formulations, the pipeline) last, where one of them alone set the suite's tail.
+SLOW_FILES_FIRST = (
+    "test_scale_out.py",
+    "test_pipeline.py",
+    "test_simulate.py",
+    "test_deck.py",
+    "test_risk_notebook.py",
+    "test_formulations.py",  # after test_simulate: it loads that file's reference program
+    "test_sensitivity.py",
+    "test_vehicle.py",
+    "test_cwc.py",
+    "test_paper.py",
+    "test_risk.py",
+    "test_deck_tracks.py",
+    "test_studies.py",
+    "test_pipeline_layouts.py",
+    "test_vehicle_reference.py",
+    "test_paper_notebook.py",
+    "test_vehicle_class365.py",
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    rank = {name: i for i, name in enumerate(SLOW_FILES_FIRST)}
+    # a stable sort: the tests of a file stay together and in their order
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
 
 
 @pytest.hookimpl(tryfirst=True)
