@@ -9,8 +9,9 @@ removed at the end. `CWJAX_CACHE_DIR=off` turns it off. `CWJAX_WORKERS` defaults
 (the xdist workers already use the cores; tests that exercise `--workers` pass it).
 
 Diagnostics: with `CWJAX_COMPILE_LOG=DIR` set, every JAX trace/lowering/compile longer than
-0.5 s is appended to `DIR/compiles-<pid>.tsv` (test id, stage, seconds), so the cost of the
-suite's compiles can be attributed per test file (`benchmarks/README.md`, test-suite time).
+0.5 s is appended to `DIR/compiles-<pid>.tsv` (test id, stage, seconds, jitted function),
+so the cost of the suite's compiles can be attributed per test file (`benchmarks/README.md`,
+test-suite time) and a program compiled twice is seen by its name.
 
 Order: the slowest files first (`SLOW_FILES_FIRST`), for xdist's `--dist loadfile`.
 """
@@ -57,13 +58,13 @@ if _LOG_DIR:
         "/jax/core/compile/backend_compile_duration": "compile",
     }
 
-    def _listener(event, duration, **_):
+    def _listener(event, duration, fun_name="", **_):
         stage = _STAGES.get(event)
         if stage is not None and duration > 0.5:
             os.makedirs(_LOG_DIR, exist_ok=True)
             path = os.path.join(_LOG_DIR, f"compiles-{os.getpid()}.tsv")
             with open(path, "a") as f:
-                f.write(f"{_current['test']}\t{stage}\t{duration:.2f}\n")
+                f.write(f"{_current['test']}\t{stage}\t{duration:.2f}\t{fun_name}\n")
 
     jax.monitoring.register_event_duration_secs_listener(_listener)
 
