@@ -1,8 +1,11 @@
 """The run pipeline `cw.run(spec, params)`: input checks, agreement with the studies' path,
 vmap against single runs, and autodiff gradients against central finite differences.
 
-A short layout (200 m, the paper's events scaled down) keeps the runs to a few seconds; the
-compiled functions are shared by the tests of this module.
+The single, eager and batched runs are on the quick paper spec (`RunSpec.paper("A",
+quick=True)`, 320 m): the spec and leaf shapes of tests/test_deck.py's and
+tests/test_paper.py's runs, so `cw.run`'s program is compiled once for the three files (the
+session's persistent cache). The gradient check runs on a shorter layout (200 m, the
+paper's events scaled down) with a constant step, its own programs.
 """
 
 from __future__ import annotations
@@ -41,7 +44,7 @@ MIN_SPEED = 30.0
 
 @pytest.fixture(scope="module")
 def spec():
-    return cw.RunSpec.paper("A", layout=LAYOUT, min_speed=MIN_SPEED)
+    return cw.RunSpec.paper("A", quick=True)
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +57,8 @@ def single(spec, params):
     return jax.block_until_ready(cw.run(spec, params))
 
 
-def test_bad_input_is_refused_before_compiling(spec, params):
+def test_bad_input_is_refused_before_compiling(params):
+    spec = cw.RunSpec.paper("A", layout=LAYOUT, min_speed=MIN_SPEED)
     with pytest.raises(ValueError, match=r"mean_wind = -1.0 m/s is outside the allowed range"):
         cw.RunParams.paper("A", mean_wind=-1.0)
     with pytest.raises(ValueError, match=r"speed = 200.0 m/s is outside"):
