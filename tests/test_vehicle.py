@@ -400,7 +400,8 @@ def test_compliant_track_keeps_the_statics_and_softens_the_wheelset_modes(vehicl
     assert sink == pytest.approx(q0 / cw.vehicle.TRACK_STIFFNESS, rel=1e-3)
     q, inp = out["compliant"]
     y = jnp.concatenate([jnp.asarray(q), jnp.zeros(st.N_DOF)])
-    jac = np.asarray(jax.jacfwd(lambda x: vector_field(0.0, x, inp))(y))
+    # jitted: the eager jacfwd dispatched op by op for ≈ 20 s, the compile takes ≈ 5 s
+    jac = np.asarray(jax.jit(jax.jacfwd(lambda x: vector_field(0.0, x, inp)))(y))
     radius = np.max(np.abs(np.linalg.eigvals(jac)))
     print(f"spectral radius on the compliant track: {radius:.0f} s⁻¹ (rigid: ≈ 1.26e3)")
     assert radius < 600.0
