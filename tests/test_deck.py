@@ -543,13 +543,16 @@ def test_run_of_a_study_deck_takes_the_commands_path(tmp_path, monkeypatch):
         main(["run", str(deck), "--out", str(tmp_path / "o")])
     assert seen["options"].quick and seen["options"].seeds == (4, 5) and seen["workers"] == 1
     assert seen["options"].formulation == "reference"
+    assert seen["options"].solver_text == "bosh3, rtol 1e-05, atol 1e-07"  # the default
     assert seen["vehicle"].secondary.yaw_damper is None  # class365_like, the default
     # the vehicle preset and the formulation of the study
     deck.write_text('kind = "paper"\n[study]\nquick = true\nvehicle = "class365_public"\n'
-                    'formulation = "condensed"\n[compute]\nworkers = 1\n')  # fmt: skip
+                    'formulation = "condensed"\nsolver = "tsit5"\n'
+                    "[compute]\nworkers = 1\n")  # fmt: skip
     with pytest.raises(Computed):
         main(["run", str(deck), "--out", str(tmp_path / "o")])
     assert seen["options"].formulation == "condensed" and seen["name"] == "class365_public"
+    assert seen["options"].solver == (("formulation", "condensed"),)  # Tsit5, the defaults
     public = cwjax.vehicle.class365_public()
     damper = seen["vehicle"].secondary.yaw_damper
     assert damper is not None

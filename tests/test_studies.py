@@ -79,6 +79,8 @@ def test_bad_input_is_named():
         paper_scenarios(cases=("D",))
     with pytest.raises(ValueError, match="seeds"):
         paper_options(seeds=0)
+    with pytest.raises(ValueError, match="solver = 'rk4'; allowed: bosh3, tsit5"):
+        paper_options(solver="rk4")
     with pytest.raises(ValueError, match="wind_dt"):
         PaperLayout(wind_dt=0.2)
 

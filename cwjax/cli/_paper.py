@@ -66,6 +66,17 @@ def register(subparsers) -> None:
     add_vehicle_argument(p)
     add_formulation_argument(p)
     p.add_argument(
+        "--solver",
+        choices=("bosh3", "tsit5"),
+        default="bosh3",
+        help=(
+            "integrator: 'bosh3' (Bogacki-Shampine 3(2) at rtol 1e-5, about 1.3x faster, "
+            "every peak within 3e-4 of tsit5's over the matrix) or 'tsit5' (Tsit5 at rtol "
+            "1e-6, the study before 2026-12-22): docs/performance.md section 9 "
+            "(default: bosh3)"
+        ),
+    )
+    p.add_argument(
         "--gradients",
         action="store_true",
         help=(
@@ -108,6 +119,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         gradients=args.gradients,
         formulation=args.formulation,
+        solver=args.solver,
     )
     stage = OutputFolder(args.out, keep_partial=True)  # checked before anything compiles
     report = reporter_from(args)

@@ -68,6 +68,11 @@ class PaperStudyTable(DeckTable):
     gradients: bool = key(False, "also d(peak dQ/Q)/d(mean wind) and /d(twist slope)")
     vehicle: Preset = vehicle_key()
     formulation: Formulation = formulation_key()
+    solver: Literal["bosh3", "tsit5"] = key(
+        "bosh3",
+        "integrator: bosh3 (Bogacki-Shampine 3(2), rtol 1e-5, about 1.3x faster) or tsit5 "
+        "(Tsit5, rtol 1e-6, the study before 2026-12-22)",
+    )
     track_stiffness_mn_m: float | None = key(
         None,
         "vertical track stiffness per wheel (62 = P2 formula; left out: rigid track)",

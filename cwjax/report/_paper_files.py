@@ -207,6 +207,7 @@ def study_dataset(result: PaperResult) -> xr.Dataset:
         "failures": len(result.failures),
         "track_model": result.track_model,
         "vehicle": result.vehicle,
+        "solver": result.options.solver_text,
         **result.options.layout.attrs(),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)

@@ -446,7 +446,7 @@ def report_markdown(result: PaperResult, layout_text: str, figures=()) -> str:
         f"Layout: {layout_text}.",
         "",
         f"Vehicle: {result.vehicle} (docs/vehicle.md). Track under the vehicle: "
-        f"{result.track_model}.",
+        f"{result.track_model}. Integrator: {opt.solver_text} (docs/performance.md §9).",
         "",
         "Derailment quantities: ΔQ/Q = (Q0 − Q)/Q0 and Y/Q of all 8 wheels after a 2 m moving "
         "average in distance (exact: from the running integrals of Q and Y/Q integrated with "

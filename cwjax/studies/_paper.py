@@ -54,6 +54,7 @@ __all__ = [
     "PaperResult",
     "paper_study",
     "paper_options",
+    "PAPER_SOLVERS",
     "prepare_runs",
     "peak_gradients",
 ]
@@ -68,7 +69,9 @@ class PaperOptions(eqx.Module):
     `single_batch`: kept for old callers, no effect (every run is compiled once and run on
     its own since issue 12); `gradients`: also differentiate every run's peak ΔQ/Q with
     respect to its mean wind and twist slope (`peak_gradients`; about 3× the cost of the
-    run, plus one compile per scenario kind and curve hand).
+    run, plus one compile per scenario kind and curve hand); `solver`: `SimulationConfig`
+    fields of every run as `(name, value)` pairs (`paper_options(formulation=, solver=)`;
+    empty: the `SimulationConfig` defaults).
     """
 
     layout: PaperLayout = eqx.field(static=True, default_factory=PaperLayout)
@@ -89,6 +92,14 @@ class PaperOptions(eqx.Module):
         """The vehicle formulation of every run (`SimulationConfig.formulation`)."""
         return dict(self.solver).get("formulation", "reference")
 
+    @property
+    def solver_text(self) -> str:
+        """The integrator of every run, e.g. `"bosh3, rtol 1e-05, atol 1e-07"` (the
+        `SimulationConfig` defaults where `solver` does not set them)."""
+        config = SimulationConfig(**dict(self.solver))
+        name = config.solver if isinstance(config.solver, str) else type(config.solver).__name__
+        return f"{name}, rtol {config.rtol:g}, atol {config.atol:g}"
+
     def scenarios(self, seed: int) -> list[Scenario]:
         return paper_scenarios(
             cases=self.cases,
@@ -101,6 +112,16 @@ class PaperOptions(eqx.Module):
         )
 
 
+#: The integrators of the paper study (`paper_options(solver=...)`, `cwjax paper --solver`):
+#: Bogacki–Shampine 3(2) at rtol 1e-5 (the default since 2026-12-22: 1.33× faster on the
+#: matrix, every peak within 3e-4 of Tsit5's, docs/performance.md §9), or Tsit5 at the
+#: `SimulationConfig` defaults (rtol 1e-6, atol 1e-8; the study before).
+PAPER_SOLVERS = {
+    "bosh3": (("solver", "bosh3"), ("rtol", 1e-5), ("atol", 1e-7)),
+    "tsit5": (),
+}
+
+
 def paper_options(
     *,
     quick: bool = False,
@@ -108,15 +129,21 @@ def paper_options(
     seed: int = 0,
     gradients: bool = False,
     formulation: str = "reference",
+    solver: str = "bosh3",
 ) -> PaperOptions:
     """Default options: the full study, or `quick` (cases A and C, U = 0 and 22 m/s, twist
     1:126, sudden wind at 22 m/s, on `PaperLayout.quick()`, one batch); `seeds` realisations
     starting at `seed` (seeds `seed, seed + 1, …`); `formulation` of the vehicle
-    (`"reference"` | `"condensed"`, `SimulationConfig.formulation`)."""
+    (`"reference"` | `"condensed"`, `SimulationConfig.formulation`); `solver` the
+    integrator (`PAPER_SOLVERS`: `"bosh3"` at rtol 1e-5, the default, or `"tsit5"`)."""
     check_range("seeds", seeds, "", low=1, high=1000)
     check_range("seed", seed, "", low=0, high=2**31 - 1)
     SimulationConfig(formulation=formulation)  # refuses a bad name, before any compile
-    solver = () if formulation == "reference" else (("formulation", formulation),)
+    if solver not in PAPER_SOLVERS:
+        raise ValueError(f"solver = {solver!r}; allowed: {', '.join(PAPER_SOLVERS)}")
+    solver = (() if formulation == "reference" else (("formulation", formulation),)) + (
+        PAPER_SOLVERS[solver]
+    )
     seed_list = tuple(range(int(seed), int(seed) + int(seeds)))
     if quick:
         return PaperOptions(
