@@ -210,6 +210,21 @@ def add_vehicle_argument(parser: argparse.ArgumentParser, note: str = "") -> Non
     )
 
 
+def add_solver_argument(p) -> None:
+    """`--solver bosh3|tsit5` of the paper and risk commands (`cwjax.pipeline.STUDY_SOLVERS`)."""
+    p.add_argument(
+        "--solver",
+        choices=("bosh3", "tsit5"),
+        default="bosh3",
+        help=(
+            "integrator: 'bosh3' (Bogacki-Shampine 3(2) at rtol 1e-5, about 1.3x faster, "
+            "every paper-matrix peak within 3e-4 of tsit5's) or 'tsit5' (Tsit5 at rtol "
+            "1e-6, the studies before 2026-12-22): docs/performance.md section 9 "
+            "(default: bosh3)"
+        ),
+    )
+
+
 def add_formulation_argument(parser: argparse.ArgumentParser) -> None:
     """`--formulation reference|condensed` of the vehicle model (`SimulationConfig`)."""
     parser.add_argument(

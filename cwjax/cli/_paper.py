@@ -12,6 +12,7 @@ from ._common import (
     add_deprecated_alias,
     add_formulation_argument,
     add_out_argument,
+    add_solver_argument,
     add_vehicle_argument,
     deck_copy,
 )
@@ -65,17 +66,7 @@ def register(subparsers) -> None:
     )
     add_vehicle_argument(p)
     add_formulation_argument(p)
-    p.add_argument(
-        "--solver",
-        choices=("bosh3", "tsit5"),
-        default="bosh3",
-        help=(
-            "integrator: 'bosh3' (Bogacki-Shampine 3(2) at rtol 1e-5, about 1.3x faster, "
-            "every peak within 3e-4 of tsit5's over the matrix) or 'tsit5' (Tsit5 at rtol "
-            "1e-6, the study before 2026-12-22): docs/performance.md section 9 "
-            "(default: bosh3)"
-        ),
-    )
+    add_solver_argument(p)
     p.add_argument(
         "--gradients",
         action="store_true",

@@ -14,6 +14,7 @@ from ._common import (
     add_formulation_argument,
     add_list_argument,
     add_out_argument,
+    add_solver_argument,
     add_vehicle_argument,
     check_twist_ratio,
     deck_copy,
@@ -54,6 +55,7 @@ def register(subparsers) -> None:
     add_deprecated_alias(p, "--twist", "--twist-ratio")
     add_vehicle_argument(p)
     add_formulation_argument(p)
+    add_solver_argument(p)
     p.add_argument(
         "--wind-angle-deg",
         type=float,
@@ -165,6 +167,7 @@ def run(args: argparse.Namespace) -> int:
         wind_angle=math.radians(args.wind_angle_deg),  # deg at the edge, rad inside
         vehicle=args.vehicle,
         formulation=args.formulation,
+        solver=args.solver,
     )
     memory = None if args.memory_gb is None else args.memory_gb * 1e9
     report = reporter_from(args)

@@ -45,6 +45,18 @@ def formulation_key():
     )
 
 
+Solver = Literal["bosh3", "tsit5"]
+
+
+def solver_key():
+    """The `solver` key of the paper and risk decks (`cwjax.pipeline.STUDY_SOLVERS`)."""
+    return key(
+        "bosh3",
+        "integrator: bosh3 (Bogacki-Shampine 3(2), rtol 1e-5, about 1.3x faster) or tsit5 "
+        "(Tsit5, rtol 1e-6, the studies before 2026-12-22)",
+    )
+
+
 class ComputeTable(DeckTable):
     """[compute]: where the independent runs go."""
 
@@ -68,11 +80,7 @@ class PaperStudyTable(DeckTable):
     gradients: bool = key(False, "also d(peak dQ/Q)/d(mean wind) and /d(twist slope)")
     vehicle: Preset = vehicle_key()
     formulation: Formulation = formulation_key()
-    solver: Literal["bosh3", "tsit5"] = key(
-        "bosh3",
-        "integrator: bosh3 (Bogacki-Shampine 3(2), rtol 1e-5, about 1.3x faster) or tsit5 "
-        "(Tsit5, rtol 1e-6, the study before 2026-12-22)",
-    )
+    solver: Solver = solver_key()
     track_stiffness_mn_m: float | None = key(
         None,
         "vertical track stiffness per wheel (62 = P2 formula; left out: rigid track)",
@@ -115,6 +123,7 @@ class RiskScenarioTable(DeckTable):
     quick: bool = key(False, "a 280 m section (100 m transition) instead of 320 m (a fast look)")
     vehicle: Preset = vehicle_key()
     formulation: Formulation = formulation_key()
+    solver: Solver = solver_key()
 
 
 class RiskStudyTable(DeckTable):

@@ -69,6 +69,8 @@ from ._sweep import run_one as run_one
 from ._sweep import settings_for as settings_for
 from ._sweep import sweep as sweep
 from ._track_layout import TrackLayout as TrackLayout
+from ._winds import STUDY_SOLVERS as STUDY_SOLVERS
+from ._winds import check_study_solver as check_study_solver
 from ._winds import loads_at_distance as loads_at_distance
 from ._winds import run_timing as run_timing
 from ._winds import scenario_loads as scenario_loads

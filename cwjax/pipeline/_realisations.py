@@ -36,7 +36,7 @@ from ._run import solve_run
 from ._spec import RunSpec
 from ._steps import aero_loads, run_track, wind_factors, wind_field
 from ._sweep import SweepSettings
-from ._winds import run_timing, scenario_params, scenario_spec
+from ._winds import STUDY_SOLVERS, run_timing, scenario_params, scenario_spec
 
 __all__ = [
     "RiskProblem",
@@ -115,7 +115,8 @@ def risk_problem(spec, mean_wind: float, *, vehicle=None, coefficients=None):
     the same layout, run timing and U (`cwjax.pipeline.wind_factors`). `spec` is read for
     `mean_winds`, `layout`, `scenario(U)`, `wind_angle` and, if it has them, `vehicle` (a
     `cwjax.vehicle.PRESETS` name, used when `vehicle` is not given; default
-    `"class365_like"`) and `formulation` (default `"reference"`).
+    `"class365_like"`), `formulation` (default `"reference"`) and `solver` (a
+    `STUDY_SOLVERS` key, default `"tsit5"`).
     """
     if float(mean_wind) not in spec.mean_winds:
         raise ValueError(f"mean_wind = {mean_wind!r} m/s is not one of {spec.mean_winds} m/s")
@@ -125,7 +126,8 @@ def risk_problem(spec, mean_wind: float, *, vehicle=None, coefficients=None):
     s = spec.scenario(float(mean_wind))
     timing = run_timing(layout, vehicle, coefficients, [s])
     formulation = getattr(spec, "formulation", "reference")
-    run_spec = scenario_spec(s, layout, timing, formulation=formulation)
+    solver = STUDY_SOLVERS[getattr(spec, "solver", "tsit5")]
+    run_spec = scenario_spec(s, layout, timing, formulation=formulation, **dict(solver))
     params = scenario_params(s, vehicle, coefficients).replace(wind_angle=spec.wind_angle)
     return RiskProblem(
         params=params,

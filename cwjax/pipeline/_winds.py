@@ -38,6 +38,22 @@ def run_timing(layout, vehicle, coefficients, scenarios) -> RunTiming:
     return RunTiming(layout, vehicle, coefficients, [s.speed for s in scenarios])
 
 
+#: The integrators of the paper and risk studies (`SimulationConfig` fields as `(name,
+#: value)` pairs): Bogacki–Shampine 3(2) at rtol 1e-5 (their default since 2026-12-22: on
+#: the stability-limited vehicle 1.3× faster than Tsit5, every paper-matrix peak within
+#: 3e-4, docs/performance.md §9), or Tsit5 at the `SimulationConfig` defaults (rtol 1e-6).
+STUDY_SOLVERS = {
+    "bosh3": (("solver", "bosh3"), ("rtol", 1e-5), ("atol", 1e-7)),
+    "tsit5": (),
+}
+
+
+def check_study_solver(solver: str) -> None:
+    """`ValueError` naming `solver` unless it is a `STUDY_SOLVERS` key."""
+    if solver not in STUDY_SOLVERS:
+        raise ValueError(f"solver = {solver!r}; allowed: {', '.join(STUDY_SOLVERS)}")
+
+
 def scenario_spec(s: Scenario, layout: PaperLayout, timing, **solver_options) -> RunSpec:
     """The `RunSpec` of run `s` with the study's grids `timing`."""
     return RunSpec.from_timing(

@@ -30,10 +30,12 @@ from ..aero import class365_leading_car
 from ..metrics import RunMetrics
 from ..parallel import Heartbeat, Workers, check_workers, count, enable_compile_cache
 from ..pipeline import (
+    STUDY_SOLVERS,
     PaperLayout,
     RunParams,
     RunSpec,
     Scenario,
+    check_study_solver,
     loads_at_distance,
     paper_scenarios,
     run,
@@ -112,14 +114,11 @@ class PaperOptions(eqx.Module):
         )
 
 
-#: The integrators of the paper study (`paper_options(solver=...)`, `cwjax paper --solver`):
-#: Bogacki–Shampine 3(2) at rtol 1e-5 (the default since 2026-12-22: 1.33× faster on the
-#: matrix, every peak within 3e-4 of Tsit5's, docs/performance.md §9), or Tsit5 at the
-#: `SimulationConfig` defaults (rtol 1e-6, atol 1e-8; the study before).
-PAPER_SOLVERS = {
-    "bosh3": (("solver", "bosh3"), ("rtol", 1e-5), ("atol", 1e-7)),
-    "tsit5": (),
-}
+#: The integrators of the paper study (`paper_options(solver=...)`, `cwjax paper --solver`;
+#: `cwjax.pipeline.STUDY_SOLVERS`): Bogacki–Shampine 3(2) at rtol 1e-5, the default since
+#: 2026-12-22 (1.33× faster on the matrix, every peak within 3e-4 of Tsit5's,
+#: docs/performance.md §9), or Tsit5 at the `SimulationConfig` defaults (the study before).
+PAPER_SOLVERS = STUDY_SOLVERS
 
 
 def paper_options(
@@ -139,8 +138,7 @@ def paper_options(
     check_range("seeds", seeds, "", low=1, high=1000)
     check_range("seed", seed, "", low=0, high=2**31 - 1)
     SimulationConfig(formulation=formulation)  # refuses a bad name, before any compile
-    if solver not in PAPER_SOLVERS:
-        raise ValueError(f"solver = {solver!r}; allowed: {', '.join(PAPER_SOLVERS)}")
+    check_study_solver(solver)
     solver = (() if formulation == "reference" else (("formulation", formulation),)) + (
         PAPER_SOLVERS[solver]
     )

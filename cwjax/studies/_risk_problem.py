@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .._checks import check_range
-from ..pipeline import PaperLayout, paper_scenarios
+from ..pipeline import PaperLayout, check_study_solver, paper_scenarios
 from ..solve import SimulationConfig
 from ..track import PAPER_CASES
 from ..vehicle import PRESETS
@@ -89,7 +89,9 @@ class RiskSpec:
     mean wind's angle to the track (π/2: the paper's cross wind; `cwjax.wind.WindSeen`);
     `vehicle` the name of a `cwjax.vehicle.PRESETS` preset (`"class365_like"`), used unless
     `risk_study` is given a vehicle object; `formulation` of the vehicle
-    (`"reference"` | `"condensed"`, `SimulationConfig.formulation`).
+    (`"reference"` | `"condensed"`, `SimulationConfig.formulation`); `solver` the
+    integrator (`cwjax.pipeline.STUDY_SOLVERS`: `"bosh3"` at rtol 1e-5, the default, or
+    `"tsit5"` at rtol 1e-6, the study before 2026-12-22; docs/performance.md §9).
     """
 
     case: str = "A"
@@ -101,11 +103,13 @@ class RiskSpec:
     wind_angle: float = math.pi / 2.0
     vehicle: str = "class365_like"
     formulation: str = "reference"
+    solver: str = "bosh3"
 
     def __post_init__(self):
         if self.vehicle not in PRESETS:
             raise ValueError(f"vehicle = {self.vehicle!r}; allowed: {', '.join(sorted(PRESETS))}")
         SimulationConfig(formulation=self.formulation)  # refuses a bad name, naming it
+        check_study_solver(self.solver)
         if self.case not in PAPER_CASES:
             raise ValueError(f"case = {self.case!r}; allowed: {', '.join(PAPER_CASES)}")
         check_range("twist_ratio", self.twist_ratio, "", low=10.0)
