@@ -543,16 +543,21 @@ def test_run_of_a_study_deck_takes_the_commands_path(tmp_path, monkeypatch):
         main(["run", str(deck), "--out", str(tmp_path / "o")])
     assert seen["options"].quick and seen["options"].seeds == (4, 5) and seen["workers"] == 1
     assert seen["options"].formulation == "reference"
-    assert seen["options"].solver_text == "bosh3, rtol 1e-05, atol 1e-07"  # the default
+    assert seen["options"].solver_text == "tsit5, rtol 1e-06, atol 1e-08"  # the default
     assert seen["vehicle"].secondary.yaw_damper is None  # class365_like, the default
     # the vehicle preset and the formulation of the study
     deck.write_text('kind = "paper"\n[study]\nquick = true\nvehicle = "class365_public"\n'
-                    'formulation = "condensed"\nsolver = "tsit5"\n'
+                    'formulation = "condensed"\nsolver = "bosh3"\n'
                     "[compute]\nworkers = 1\n")  # fmt: skip
     with pytest.raises(Computed):
         main(["run", str(deck), "--out", str(tmp_path / "o")])
     assert seen["options"].formulation == "condensed" and seen["name"] == "class365_public"
-    assert seen["options"].solver == (("formulation", "condensed"),)  # Tsit5, the defaults
+    assert seen["options"].solver == (
+        ("formulation", "condensed"),
+        ("solver", "bosh3"),
+        ("rtol", 1e-5),
+        ("atol", 1e-7),
+    )
     public = cwjax.vehicle.class365_public()
     damper = seen["vehicle"].secondary.yaw_damper
     assert damper is not None

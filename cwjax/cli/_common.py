@@ -214,13 +214,13 @@ def add_solver_argument(p) -> None:
     """`--solver bosh3|tsit5` of the paper and risk commands (`cwjax.pipeline.STUDY_SOLVERS`)."""
     p.add_argument(
         "--solver",
-        choices=("bosh3", "tsit5"),
-        default="bosh3",
+        choices=("tsit5", "bosh3"),
+        default="tsit5",
         help=(
-            "integrator: 'bosh3' (Bogacki-Shampine 3(2) at rtol 1e-5, about 1.3x faster, "
-            "every paper-matrix peak within 3e-4 of tsit5's) or 'tsit5' (Tsit5 at rtol "
-            "1e-6, the studies before 2026-12-22): docs/performance.md section 9 "
-            "(default: bosh3)"
+            "integrator: 'tsit5' (Tsit5 at rtol 1e-6) or 'bosh3' (Bogacki-Shampine 3(2) at "
+            "rtol 1e-5: about 1.3x faster, every peak of the seed-0 paper matrix within 3e-4, "
+            "but off by up to 0.09 in Y/Q on runs where a wheel lifts): docs/performance.md "
+            "section 9 (default: tsit5)"
         ),
     )
 

@@ -45,15 +45,15 @@ def formulation_key():
     )
 
 
-Solver = Literal["bosh3", "tsit5"]
+Solver = Literal["tsit5", "bosh3"]
 
 
 def solver_key():
     """The `solver` key of the paper and risk decks (`cwjax.pipeline.STUDY_SOLVERS`)."""
     return key(
-        "bosh3",
-        "integrator: bosh3 (Bogacki-Shampine 3(2), rtol 1e-5, about 1.3x faster) or tsit5 "
-        "(Tsit5, rtol 1e-6, the studies before 2026-12-22)",
+        "tsit5",
+        "integrator: tsit5 (Tsit5, rtol 1e-6) or bosh3 (Bogacki-Shampine 3(2), rtol 1e-5, "
+        "about 1.3x faster, not accurate enough where a wheel lifts: docs/performance.md)",
     )
 
 

@@ -39,9 +39,11 @@ def run_timing(layout, vehicle, coefficients, scenarios) -> RunTiming:
 
 
 #: The integrators of the paper and risk studies (`SimulationConfig` fields as `(name,
-#: value)` pairs): Bogacki–Shampine 3(2) at rtol 1e-5 (their default since 2026-12-22: on
-#: the stability-limited vehicle 1.3× faster than Tsit5, every paper-matrix peak within
-#: 3e-4, docs/performance.md §9), or Tsit5 at the `SimulationConfig` defaults (rtol 1e-6).
+#: value)` pairs): Tsit5 at the `SimulationConfig` defaults (rtol 1e-6; the default), or
+#: Bogacki–Shampine 3(2) at rtol 1e-5 (opt-in: on the stability-limited vehicle 1.3× faster,
+#: every peak of the seed-0 paper matrix within 3e-4, but a lifted-wheel risk realisation
+#: off by 0.094 in Y/Q where Tsit5 at 1e-6 matches rtol 1e-8 to 5 digits;
+#: docs/performance.md §9).
 STUDY_SOLVERS = {
     "bosh3": (("solver", "bosh3"), ("rtol", 1e-5), ("atol", 1e-7)),
     "tsit5": (),

@@ -115,9 +115,8 @@ class PaperOptions(eqx.Module):
 
 
 #: The integrators of the paper study (`paper_options(solver=...)`, `cwjax paper --solver`;
-#: `cwjax.pipeline.STUDY_SOLVERS`): Bogacki–Shampine 3(2) at rtol 1e-5, the default since
-#: 2026-12-22 (1.33× faster on the matrix, every peak within 3e-4 of Tsit5's,
-#: docs/performance.md §9), or Tsit5 at the `SimulationConfig` defaults (the study before).
+#: `cwjax.pipeline.STUDY_SOLVERS`): Tsit5 at the `SimulationConfig` defaults (the default),
+#: or Bogacki–Shampine 3(2) at rtol 1e-5 (opt-in; docs/performance.md §9).
 PAPER_SOLVERS = STUDY_SOLVERS
 
 
@@ -128,13 +127,14 @@ def paper_options(
     seed: int = 0,
     gradients: bool = False,
     formulation: str = "reference",
-    solver: str = "bosh3",
+    solver: str = "tsit5",
 ) -> PaperOptions:
     """Default options: the full study, or `quick` (cases A and C, U = 0 and 22 m/s, twist
     1:126, sudden wind at 22 m/s, on `PaperLayout.quick()`, one batch); `seeds` realisations
     starting at `seed` (seeds `seed, seed + 1, …`); `formulation` of the vehicle
     (`"reference"` | `"condensed"`, `SimulationConfig.formulation`); `solver` the
-    integrator (`PAPER_SOLVERS`: `"bosh3"` at rtol 1e-5, the default, or `"tsit5"`)."""
+    integrator (`PAPER_SOLVERS`: `"tsit5"` at rtol 1e-6, the default, or `"bosh3"` at rtol
+    1e-5, ≈ 1.3× faster but not accurate enough on lifted-wheel runs: docs/performance.md §9)."""
     check_range("seeds", seeds, "", low=1, high=1000)
     check_range("seed", seed, "", low=0, high=2**31 - 1)
     SimulationConfig(formulation=formulation)  # refuses a bad name, before any compile

@@ -90,8 +90,9 @@ class RiskSpec:
     `vehicle` the name of a `cwjax.vehicle.PRESETS` preset (`"class365_like"`), used unless
     `risk_study` is given a vehicle object; `formulation` of the vehicle
     (`"reference"` | `"condensed"`, `SimulationConfig.formulation`); `solver` the
-    integrator (`cwjax.pipeline.STUDY_SOLVERS`: `"bosh3"` at rtol 1e-5, the default, or
-    `"tsit5"` at rtol 1e-6, the study before 2026-12-22; docs/performance.md §9).
+    integrator (`cwjax.pipeline.STUDY_SOLVERS`: `"tsit5"` at rtol 1e-6, the default, or
+    `"bosh3"` at rtol 1e-5, faster but off by up to 0.094 in Y/Q on a lifted-wheel
+    realisation; docs/performance.md §9).
     """
 
     case: str = "A"
@@ -103,7 +104,7 @@ class RiskSpec:
     wind_angle: float = math.pi / 2.0
     vehicle: str = "class365_like"
     formulation: str = "reference"
-    solver: str = "bosh3"
+    solver: str = "tsit5"
 
     def __post_init__(self):
         if self.vehicle not in PRESETS:
