@@ -35,7 +35,8 @@ class SimulationConfig(eqx.Module):
     - `solver`: `"tsit5"` (default, explicit adaptive Runge–Kutta 5(4)), `"dopri5"`,
       `"dopri8"`, `"bosh3"` (Bogacki–Shampine 3(2): 3 evaluations per step against 6, the
       larger stability interval per evaluation; at rtol 1e-5 ≈ 1.3× faster than Tsit5 on
-      the stability-limited reference formulation, docs/performance.md §9), or the implicit
+      the stability-limited reference formulation, but not accurate where a wheel lifts
+      and lands: docs/performance.md §9), or the implicit
       (L-stable ESDIRK) `"kvaerno5"`, `"kvaerno3"`; or any
       diffrax ODE solver object (`diffrax.Tsit5()`, `diffrax.Kvaerno5(root_finder=…)`:
       what `cwjax.RunSpec.paper(solver=…)` passes on). It must be hashable (it is part of
