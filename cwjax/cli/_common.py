@@ -210,11 +210,13 @@ def add_vehicle_argument(parser: argparse.ArgumentParser, note: str = "") -> Non
     )
 
 
-def add_solver_argument(p) -> None:
-    """`--solver bosh3|tsit5` of the paper and risk commands (`cwjax.pipeline.STUDY_SOLVERS`)."""
-    p.add_argument(
+def add_solver_argument(parser: argparse.ArgumentParser) -> None:
+    """`--solver tsit5|bosh3` of the paper and risk commands (`cwjax.pipeline.STUDY_SOLVERS`)."""
+    from ..pipeline import STUDY_SOLVERS
+
+    parser.add_argument(
         "--solver",
-        choices=("tsit5", "bosh3"),
+        choices=tuple(STUDY_SOLVERS),
         default="tsit5",
         help=(
             "integrator: 'tsit5' (Tsit5 at rtol 1e-6) or 'bosh3' (Bogacki-Shampine 3(2) at "

@@ -15,6 +15,7 @@ from typing import Annotated, Literal
 import annotated_types as at
 
 from .._units import MPH
+from ..pipeline import STUDY_SOLVERS
 from ..studies import RISK_DEFAULT_SAMPLES as DEFAULT_SAMPLES
 from ..studies import RISK_DEFAULT_WINDS as DEFAULT_WINDS
 from ..studies import SENSITIVITY_PARAMETERS as PARAMETERS
@@ -27,6 +28,7 @@ Case = Literal["A", "B", "C"]
 Workers = Annotated[int, at.Ge(1)]
 Preset = Literal[tuple(PRESETS)]  # type: ignore[valid-type]
 Formulation = Literal["reference", "condensed"]
+Solver = Literal[tuple(STUDY_SOLVERS)]  # type: ignore[valid-type]
 
 
 def vehicle_key():
@@ -43,9 +45,6 @@ def formulation_key():
         "vehicle formulation: reference (wheelsets dynamic on the Hertz contact) or condensed "
         "(wheelset vertical/roll quasi-static, about 3x faster)",
     )
-
-
-Solver = Literal["tsit5", "bosh3"]
 
 
 def solver_key():

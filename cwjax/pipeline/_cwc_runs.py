@@ -42,7 +42,7 @@ from ..track import straight
 from ..vehicle import ThreeMassModel, Vehicle, quasi_static_response
 from ._cwc_settings import CWCSettings
 from ._gust import GustShape
-from ._params import RunParams, key_leaf
+from ._params import HALF_PI, RunParams, key_leaf
 from ._run import check_run, run
 from ._spec import RunSpec
 from ._steps import aero_loads, seen_wind, wind_field
@@ -64,7 +64,6 @@ __all__ = [
 
 #: Wind models of a CWC: the Chinese-hat gust on the steady mean wind, or turbulence.
 CWC_WIND_MODELS = ("chinese_hat", "turbulent")
-HALF_PI = 0.5 * math.pi
 
 
 def turbulence_key(seed: int):

@@ -230,7 +230,7 @@ def risk_dataset(result: RiskResult):
         "twist": f"±1:{spec.twist_ratio:g}",
         "vehicle": spec.vehicle,
         "formulation": spec.formulation,
-        "solver": getattr(spec, "solver", "tsit5"),
+        "solver": spec.solver,
         "wind_angle_deg": math.degrees(spec.wind_angle),
         "train_speed_m_s": s.speed,
         "radius_m": s.radius,

@@ -36,7 +36,14 @@ from ..vehicle import (
 )
 from ._config import SimulationConfig, step_budget
 
-__all__ = ["Trajectory", "SimulationError", "simulate", "failure_report", "validate_vehicle"]
+__all__ = [
+    "Trajectory",
+    "SimulationError",
+    "simulate",
+    "failure_report",
+    "validate_vehicle",
+    "strongly_typed",
+]
 
 N_DOF = state.N_DOF
 _WHEELSETS = tuple(f"wheelset{w}" for w in range(1, 5))
@@ -341,7 +348,7 @@ def _solve(inputs: RunInputs, distance, config: SimulationConfig, max_steps: int
     )
 
 
-def _strongly_typed(tree, *, python_floats=False):
+def strongly_typed(tree, *, python_floats=False):
     """`tree` with its floating-point array leaves strongly typed (`weak_type=False`), and,
     with `python_floats`, its Python `float` leaves as float64 arrays.
 
@@ -443,9 +450,9 @@ def simulate(vehicle, track, speed, loads=None, *, config: SimulationConfig = _D
     else:
         max_steps = step_budget(duration, config.steps_per_second, config.constant_step)
     inputs = RunInputs(
-        vehicle=_strongly_typed(vehicle, python_floats=True),
-        track=_strongly_typed(track),
-        loads=_strongly_typed(loads),
+        vehicle=strongly_typed(vehicle, python_floats=True),
+        track=strongly_typed(track),
+        loads=strongly_typed(loads),
         speed=jnp.asarray(speed, dtype=float),
         start=jnp.asarray(start, dtype=float),
         ramp=config.load_ramp,

@@ -59,7 +59,6 @@ from ._monte_carlo import realisation_bytes as realisation_bytes
 from ._monte_carlo import risk_layout as risk_layout
 from ._monte_carlo import run_seeds as run_seeds
 from ._monte_carlo import sharded_peaks as sharded_peaks
-from ._paper import PAPER_SOLVERS as PAPER_SOLVERS
 from ._paper import PaperOptions as PaperOptions
 from ._paper import PaperResult as PaperResult
 from ._paper import paper_options as paper_options

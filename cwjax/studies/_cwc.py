@@ -48,6 +48,7 @@ from .._units import KMH
 from ..metrics import running_gear_unloading
 from ..parallel import Workers, check_workers, count, enable_compile_cache
 from ..pipeline import (
+    CWC_WIND_MODELS,
     CWCRuns,
     CWCSettings,
     criterion,
@@ -86,7 +87,7 @@ __all__ = [
     "ENVELOPE_COLUMNS",
 ]
 
-WIND_MODELS = ("chinese_hat", "turbulent")
+WIND_MODELS = CWC_WIND_MODELS
 METHODS = ("dynamic", "quasi-static")
 #: `critical_wind_m_s`: the mean wind speed along its direction, at `wind_angle_deg` to
 #: the track (90: normal to it).

@@ -56,7 +56,6 @@ __all__ = [
     "PaperResult",
     "paper_study",
     "paper_options",
-    "PAPER_SOLVERS",
     "prepare_runs",
     "peak_gradients",
 ]
@@ -114,12 +113,6 @@ class PaperOptions(eqx.Module):
         )
 
 
-#: The integrators of the paper study (`paper_options(solver=...)`, `cwjax paper --solver`;
-#: `cwjax.pipeline.STUDY_SOLVERS`): Tsit5 at the `SimulationConfig` defaults (the default),
-#: or Bogacki–Shampine 3(2) at rtol 1e-5 (opt-in; docs/performance.md §9).
-PAPER_SOLVERS = STUDY_SOLVERS
-
-
 def paper_options(
     *,
     quick: bool = False,
@@ -133,14 +126,15 @@ def paper_options(
     1:126, sudden wind at 22 m/s, on `PaperLayout.quick()`, one batch); `seeds` realisations
     starting at `seed` (seeds `seed, seed + 1, …`); `formulation` of the vehicle
     (`"reference"` | `"condensed"`, `SimulationConfig.formulation`); `solver` the
-    integrator (`PAPER_SOLVERS`: `"tsit5"` at rtol 1e-6, the default, or `"bosh3"` at rtol
-    1e-5, ≈ 1.3× faster but not accurate enough on lifted-wheel runs: docs/performance.md §9)."""
+    integrator (`cwjax.pipeline.STUDY_SOLVERS`: `"tsit5"` at rtol 1e-6, the default, or
+    `"bosh3"` at rtol 1e-5, ≈ 1.3× faster but not accurate enough on lifted-wheel runs:
+    docs/performance.md §9)."""
     check_range("seeds", seeds, "", low=1, high=1000)
     check_range("seed", seed, "", low=0, high=2**31 - 1)
     SimulationConfig(formulation=formulation)  # refuses a bad name, before any compile
     check_study_solver(solver)
     solver = (() if formulation == "reference" else (("formulation", formulation),)) + (
-        PAPER_SOLVERS[solver]
+        STUDY_SOLVERS[solver]
     )
     seed_list = tuple(range(int(seed), int(seed) + int(seeds)))
     if quick:

@@ -51,6 +51,7 @@ from ..pipeline import SENSITIVITY_LEAVES as LEAVES
 from ..pipeline import SENSITIVITY_PARAMETERS as PARAMETERS
 from ..pipeline import RunParams, RunSpec, SensitivityPoint, aero_loads, run_on_loads, wind_key
 from ..pipeline import sensitivity_leaf as leaf
+from ..solve import strongly_typed
 from ..wind import WindField, simulate_field
 
 __all__ = [
@@ -264,24 +265,6 @@ def _grad(problem, diff, rest, r, weights):
     return out, grads
 
 
-def _strongly_typed(tree):
-    """`tree` with its floating-point array leaves strongly typed (`weak_type=False`).
-
-    The kernels are keyed on each input's dtype *and* weak type. The presets' vehicle leaves
-    are weakly typed (built from Python scalars) while a `shifted` leaf (`x + np.float64(h)`)
-    is not, so without this the FD runs of `car_cg_height` or `anti_roll_stiffness`
-    compiled the kernel again (three programs for one study). Values are unchanged
-    (float64 → float64), and `simulate` strips the same weak types inside the solve.
-    """
-
-    def one(x):
-        if isinstance(x, jax.Array) and jnp.issubdtype(x.dtype, jnp.floating):
-            return jnp.asarray(x, dtype=x.dtype)
-        return x
-
-    return jax.tree_util.tree_map(one, tree)
-
-
 class Evaluator:
     """Response values and gradients of a `SensitivityProblem` with the compiled kernels.
 
@@ -300,7 +283,9 @@ class Evaluator:
     def _split(self, params, r):
         params = self.problem.params if params is None else params
         r = self.problem.realisation if r is None else r
-        return (*eqx.partition(_strongly_typed(params), self.problem.filter), r)
+        # strongly typed: the presets' weakly typed leaves and the FD runs' shifted ones
+        # (`x + np.float64(h)`) must not give the kernels new signatures (one compile)
+        return (*eqx.partition(strongly_typed(params), self.problem.filter), r)
 
     def value(self, params=None, r=None) -> np.ndarray:
         """Response (`OUTPUTS`) of `params` (default the point's) and realisation `r`."""
